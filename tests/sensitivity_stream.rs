@@ -5,10 +5,10 @@
 
 mod common;
 use common::*;
+use design::sensitivity::{morris_indices, sobol_indices};
 use polars::prelude::*;
 use std::path::Path;
 use sweep::plan::Plan;
-use sweep::sensitivity::{morris_indices, sobol_indices};
 use sweep::study::Study;
 
 /// A metric column of a runs table, NaN where null.
@@ -155,7 +155,7 @@ fn ishigami_intervals_hold_the_analytic_indices_in_either_layout() {
         std::fs::read(dataset.join("sensitivity.parquet")).unwrap()
     );
     let df = read(&file.join("sensitivity.parquet"));
-    let exact = sweep::ishigami::analytic_indices(7.0, 0.1);
+    let exact = design::ishigami::analytic_indices(7.0, 0.1);
     let [s1, s1_conf, st, st_conf] =
         ["S1", "S1_conf", "ST", "ST_conf"].map(|n| sensitivity_column(&df, n));
     for (i, (a1, at)) in exact.iter().enumerate() {

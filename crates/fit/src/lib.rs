@@ -8,7 +8,6 @@
 #![warn(missing_docs)]
 
 pub mod calibrate;
-pub mod cli;
 pub mod config;
 pub mod objective;
 pub mod solvers;

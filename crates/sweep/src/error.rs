@@ -47,7 +47,7 @@ pub enum Error {
     /// A sampling design refused its numbers (the study was checked before, so this is a
     /// fault of the program, not of the study).
     #[error("design: {0}")]
-    Design(#[from] crate::design::DesignError),
+    Design(#[from] design::DesignError),
     /// A fault of the program or of what it runs on (a thread pool, `sbatch`), with what was
     /// being attempted.
     #[error("{0}")]

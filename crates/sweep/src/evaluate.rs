@@ -3,10 +3,10 @@
 //! its reason, never an abort.
 
 use crate::case_run;
-use crate::ishigami::ishigami;
 use crate::metrics::Metric;
 use crate::plan::run_seed;
 use crate::study::{ParamValue, Study, StudyModel};
+use design::ishigami::ishigami;
 use sim_core::analysis::Motion;
 use sim_core::Trajectory;
 

@@ -11,10 +11,10 @@ use crate::dataset::{Table, BATCH_ROWS};
 use crate::error::{Error, Result};
 use crate::output::{file_metadata, write_parquet_atomic};
 use crate::plan::Plan;
-use crate::sensitivity::streaming::{
+use crate::study::{SamplerKind, Study};
+use design::sensitivity::streaming::{
     MorrisStream, PoissonWeights, SobolStream, MORRIS_PASSES, SOBOL_PASSES,
 };
-use crate::study::{SamplerKind, Study};
 use polars::prelude::*;
 use std::path::Path;
 

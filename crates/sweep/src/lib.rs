@@ -3,32 +3,27 @@
 //! Data flow: study file -> [`study::Study`] (validated) -> [`plan::Plan`] (run k's values,
 //! from the seed and k) -> [`evaluate`] (one run: case, simulation, [`metrics`]) -> [`output`]
 //! (Parquet parts) -> [`dataset`] (final tables, one file or a partitioned dataset) ->
-//! [`indices`] (Sobol/Morris, streamed) and [`manifest`]; afterwards
-//! [`report`] turns a finished folder into report.md, figures and the correlation table.
-//! [`summary`] says what a finished study found; [`folder`] keeps one writer per output
-//! folder; [`console`] prints without panicking on a closed pipe; [`error`] is the one error
-//! type of this crate and of `fit` (its variant decides the exit code).
+//! [`indices`] (Sobol/Morris, streamed, with the estimators of the `design` crate) and
+//! [`manifest`]. [`summary`] says what a finished study found; [`folder`] keeps one writer
+//! per output folder; [`console`] prints without panicking on a closed pipe; [`error`] is the
+//! one error type of this crate and of the `report`, `fit` and `cli` crates (its variant
+//! decides the exit code).
 #![warn(missing_docs)]
 
 pub mod case_run;
-pub mod cli;
 pub mod console;
 pub mod dataset;
-pub mod design;
 pub mod error;
 pub mod evaluate;
 pub mod folder;
 pub mod indices;
-pub mod ishigami;
 pub mod manifest;
 pub mod merge;
 pub mod metrics;
 pub mod output;
 pub mod paths;
 pub mod plan;
-pub mod report;
 pub mod runner;
-pub mod sensitivity;
 pub mod slurm;
 pub mod study;
 pub mod summary;

@@ -3,10 +3,10 @@
 //! own runs, a study can plan far more runs than fit in memory, and nothing depends on the
 //! thread count, the order of the runs or the shard split.
 
-use crate::design::{self, MorrisTrajectory, SobolSequence};
 use crate::study::{InputError, ParamValue, Parameter, SamplerKind, Study};
+use design::{MorrisTrajectory, SobolSequence};
 
-pub use crate::design::rng::splitmix64;
+pub use design::rng::splitmix64;
 
 /// The seed of run `run_id` of a study seeded with `study_seed`.
 pub fn run_seed(study_seed: u64, run_id: u64) -> u64 {

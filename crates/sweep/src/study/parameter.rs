@@ -5,8 +5,8 @@
 use super::err;
 use super::model::StudyModel;
 use super::schema::{DistributionKind, ParameterSpec};
-use crate::design::Distribution;
 use crate::paths;
+use design::Distribution;
 use sim_core::aero::AeroData;
 use sim_core::case::is_path_key;
 use sim_core::inputs::InputFiles;

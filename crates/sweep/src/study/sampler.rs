@@ -255,7 +255,7 @@ pub fn check_sampler(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::design::Distribution;
+    use design::Distribution;
 
     fn raw(study: &str, rows: &str) -> StudyFile {
         toml::from_str(&format!(

@@ -1,20 +1,21 @@
 //! The `sweep` command line. Exit codes: 0 all runs ok; 1 the study ran but some runs
 //! failed (their rows say why); 2 bad input, or an output folder another process is using
 //! (nothing was run or written); 3 any other error (I/O, a full disk, an internal fault).
-//! Results go to standard output (a closed pipe is not an error: [`crate::console`]),
+//! Results go to standard output (a closed pipe is not an error: `sweep::console`),
 //! progress, warnings and errors to standard error.
 
-use crate::error::{Error, Result};
-use crate::merge::merge;
-use crate::paths;
-use crate::plan::Shard;
-use crate::runner::{run_study, RunOptions};
-use crate::study::{InputError, Study, StudyModel};
-use crate::summary::Summary;
-use crate::{errln, outln};
+use crate::exit::{error_exit, finish_output, usage_error};
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use sweep::error::Result;
+use sweep::merge::merge;
+use sweep::paths;
+use sweep::plan::Shard;
+use sweep::runner::{run_study, RunOptions};
+use sweep::study::{InputError, Study, StudyModel};
+use sweep::summary::Summary;
+use sweep::{errln, outln};
 
 /// Parameter sweeps, sensitivity studies and reproductions of high-altitude parachute
 /// descents through wind shear (after Ammons, NASA contract NAS 1-4537).
@@ -41,7 +42,7 @@ enum Command {
     },
     /// Write a Slurm job array (one task per shard) and its merge job into the output
     /// folder; with --submit, submit both.
-    Slurm(crate::slurm::SlurmArgs),
+    Slurm(sweep::slurm::SlurmArgs),
     /// Join the output folders of a sharded study into one.
     Merge {
         /// Where the merged tables go.
@@ -56,7 +57,7 @@ enum Command {
         /// Merged tables as one file each (runs.parquet), as partitioned datasets
         /// (runs/part-00000.parquet, ...), or auto: datasets above 2^24 runs.
         #[arg(long, value_enum, default_value_t)]
-        layout: crate::dataset::LayoutChoice,
+        layout: sweep::dataset::LayoutChoice,
         /// The shard folders (each holding a manifest.json).
         #[arg(required = true)]
         shards: Vec<PathBuf>,
@@ -105,7 +106,7 @@ struct RunArgs {
     /// Tables as one file each (runs.parquet), as partitioned datasets
     /// (runs/part-00000.parquet, ...), or auto: datasets above 2^24 runs.
     #[arg(long, value_enum, default_value_t)]
-    layout: crate::dataset::LayoutChoice,
+    layout: sweep::dataset::LayoutChoice,
 }
 
 const SUBCOMMANDS: [&str; 10] = [
@@ -124,33 +125,6 @@ pub fn main_with_args(mut args: Vec<String>) -> ExitCode {
         Err(e) => return usage_error(e),
     };
     finish_output(dispatch(cli.command).unwrap_or_else(error_exit))
-}
-
-/// The exit code, after checking that what was printed got out: a write error other than a
-/// closed pipe (e.g. a full disk behind `> file`) turns success into exit code 3.
-pub fn finish_output(code: ExitCode) -> ExitCode {
-    match crate::console::write_failure() {
-        Some(failure) if code == ExitCode::SUCCESS || code == ExitCode::from(1) => {
-            crate::errln!("error: {failure}");
-            ExitCode::from(3)
-        }
-        _ => code,
-    }
-}
-
-/// Prints a command-line parse error (or --help) and gives its exit code: 2, or 0 for help.
-pub fn usage_error(e: clap::Error) -> ExitCode {
-    let code = if e.use_stderr() { 2 } else { 0 };
-    // clap's own printing returns its write error (a closed pipe after `--help | head`).
-    let _ = e.print();
-    ExitCode::from(code)
-}
-
-/// Prints an error with its causes and gives its exit code: 2 for what the user must fix
-/// (bad input, a folder in use), 3 for anything else.
-pub fn error_exit(e: Error) -> ExitCode {
-    crate::errln!("error: {}", e.chain());
-    ExitCode::from(if e.is_users() { 2 } else { 3 })
 }
 
 /// Resolves `--shard` into a shard.
@@ -270,7 +244,7 @@ fn dispatch(command: Command) -> Result<ExitCode> {
         }
         Command::Validate { study } => {
             let study = Study::load(&study)?;
-            crate::plan::Plan::new(&study)?;
+            sweep::plan::Plan::new(&study)?;
             outln!(
                 "{}: ok: sampler {}, {} parameter(s), {} metric(s), {} planned run(s)",
                 study.file.display(),
@@ -281,7 +255,7 @@ fn dispatch(command: Command) -> Result<ExitCode> {
             );
             Ok(ExitCode::SUCCESS)
         }
-        Command::Slurm(args) => crate::slurm::slurm(&args).map(|()| ExitCode::SUCCESS),
+        Command::Slurm(args) => sweep::slurm::slurm(&args).map(|()| ExitCode::SUCCESS),
         Command::Merge {
             out,
             force,
@@ -308,13 +282,13 @@ fn dispatch(command: Command) -> Result<ExitCode> {
             })
         }
         Command::Report { dir, with, quiet } => {
-            let outcome = crate::report::report(&dir, &with)?;
+            let outcome = report::report(&dir, &with)?;
             if !quiet {
                 outln!(
                     "{} report: {} figure(s) -> {}",
                     match outcome.kind {
-                        crate::study::ReportKind::Campaign => "campaign",
-                        crate::study::ReportKind::Metrics => "metrics",
+                        sweep::study::ReportKind::Campaign => "campaign",
+                        sweep::study::ReportKind::Metrics => "metrics",
                     },
                     outcome.figures,
                     outcome.dir.join("report.md").display()

@@ -7,8 +7,8 @@
 //! ([`REFERENCE_FIELD`]: 100 ft/s, 2 dh = 20,000 ft), and everything is restricted to the
 //! reduction's altitude band (240,000 to 150,000 ft for the report's studies).
 
-use crate::report::campaign::{time_window_mean, Campaign, Group, RunReduction, REFERENCE_FIELD};
-use crate::report::plot::{color, Figure, Legend, Panel, Series};
+use crate::campaign::{time_window_mean, Campaign, Group, RunReduction, REFERENCE_FIELD};
+use crate::plot::{color, Figure, Legend, Panel, Series};
 use sim_core::analysis;
 use sim_core::run::lag_distance_ft;
 use sim_core::{Column, Trajectory};

@@ -6,14 +6,14 @@
 //! by a few percent; a log axis drops non-positive values. Text uses the system's sans-serif
 //! font through fontconfig (plotters' `ttf` feature).
 
-use crate::error::{Error, Result};
-use crate::report::files::{commit, temporary_sibling};
+use crate::files::{commit, temporary_sibling};
 use plotters::coord::ranged1d::{Ranged, ValueFormatter};
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
+use sweep::error::{Error, Result};
 
 /// Okabe-Ito colours (readable by colour-blind readers), then grey and black.
 pub const PALETTE: [RGBColor; 8] = [
@@ -577,7 +577,7 @@ pub fn render(fig: &Figure, dir: &Path) -> Result<[PathBuf; 2]> {
         draw_figure(root, fig)
             .map_err(|m| Error::Internal(format!("cannot draw {}: {m}", svg.display())))?;
     }
-    crate::report::files::write_atomic(&svg, text.as_bytes())?;
+    crate::files::write_atomic(&svg, text.as_bytes())?;
     Ok([png, svg])
 }
 

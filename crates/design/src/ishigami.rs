@@ -24,7 +24,7 @@ pub fn ishigami(x1: f64, x2: f64, x3: f64, a: f64, b: f64) -> f64 {
 }
 
 /// The Ishigami function of a unit-hypercube point `u` (first three coordinates), each mapped
-/// linearly to [-pi, pi], so that designs from [`crate::design`] can be fed to it directly.
+/// linearly to [-pi, pi], so that designs from [`crate`] can be fed to it directly.
 /// Missing coordinates are taken as 0.5 (the centre, x = 0).
 pub fn ishigami_unit(u: &[f64], a: f64, b: f64) -> f64 {
     let scale = |i: usize| -PI + 2.0 * PI * u.get(i).copied().unwrap_or(0.5);
@@ -102,7 +102,7 @@ mod tests {
     /// variance estimate at n = 200000 is ~0.03; tolerance 0.2).
     #[test]
     fn analytic_variance_matches_monte_carlo() {
-        let points = crate::design::random(200_000, 3, 1).unwrap();
+        let points = crate::random(200_000, 3, 1).unwrap();
         let y = ishigami_rows(&points);
         let mean = y.iter().sum::<f64>() / y.len() as f64;
         let variance = y.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / y.len() as f64;

@@ -60,7 +60,7 @@ pub fn saltelli(n: usize, d: usize, seed: u64) -> Result<Vec<Vec<f64>>, DesignEr
 /// B, in [`saltelli`]'s order) of base sample `k / (d + 2)`, whose point is computed directly
 /// from the scrambled sequence (`SobolSequence::point`). `sequence` is the 2d-dimensional
 /// sequence of [`saltelli_sequence`].
-pub(crate) fn saltelli_row(sequence: &SobolSequence, k: u64) -> Vec<f64> {
+pub fn saltelli_row(sequence: &SobolSequence, k: u64) -> Vec<f64> {
     let d = sequence.dimension() / 2;
     let per_sample = d as u64 + 2;
     let point = sequence.point(k / per_sample);
@@ -81,11 +81,7 @@ pub(crate) fn saltelli_row(sequence: &SobolSequence, k: u64) -> Vec<f64> {
 ///
 /// # Errors
 /// As [`saltelli`].
-pub(crate) fn saltelli_sequence(
-    n: usize,
-    d: usize,
-    seed: u64,
-) -> Result<SobolSequence, DesignError> {
+pub fn saltelli_sequence(n: usize, d: usize, seed: u64) -> Result<SobolSequence, DesignError> {
     if n < 2 || !n.is_power_of_two() {
         return Err(DesignError::NotPowerOfTwo {
             n,
@@ -109,7 +105,7 @@ const SALTELLI_HINT: &str =
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::design::sobol;
+    use crate::sobol;
 
     /// Layout of SALib's `sobol.sample(..., calc_second_order=False)`: per base sample j the
     /// blocks A_j, AB_j^(1..d), B_j; AB^(i) equals A except column i, which equals B's; A and B

@@ -1,8 +1,8 @@
 //! Sobol' and Morris sensitivity estimators, computed as SALib's `sobol.analyze` (first and total
 //! order) and `morris.analyze` do, with bootstrap confidence intervals.
 //!
-//! Inputs are the model outputs in the row order of [`crate::design::saltelli`] and
-//! [`crate::design::morris`]. Failed runs should be passed as NaN: they are reported with
+//! Inputs are the model outputs in the row order of [`crate::saltelli`] and
+//! [`crate::morris`]. Failed runs should be passed as NaN: they are reported with
 //! [`DesignError::NonFiniteOutputs`] instead of contaminating the indices.
 //!
 //! Confidence intervals follow SALib: `z_{(1+conf)/2} * std_dev(bootstrap estimates)` (ddof = 1),
@@ -16,8 +16,8 @@
 
 pub mod streaming;
 
-use crate::design::rng::DesignRng;
-use crate::design::{check_levels, morris_delta, normal_quantile, DesignError};
+use crate::rng::DesignRng;
+use crate::{check_levels, morris_delta, normal_quantile, DesignError};
 
 /// SALib's default confidence level for the bootstrap intervals.
 pub const DEFAULT_CONF_LEVEL: f64 = 0.95;
@@ -52,7 +52,7 @@ pub struct MorrisIndex {
     pub mu_star_conf: f64,
 }
 
-/// First- and total-order Sobol' indices from outputs of a [`crate::design::saltelli`] design.
+/// First- and total-order Sobol' indices from outputs of a [`crate::saltelli`] design.
 ///
 /// `y` holds `N * (d + 2)` outputs in the design's row order: per base sample j,
 /// `f(A_j), f(AB_j^(1)), ..., f(AB_j^(d)), f(B_j)`. As in SALib, the outputs are first
@@ -192,7 +192,7 @@ fn sobol_estimates(
         .collect()
 }
 
-/// Elementary effects of a [`crate::design::morris`] design, one vector per factor with one
+/// Elementary effects of a [`crate::morris`] design, one vector per factor with one
 /// effect per trajectory, as SALib's `_compute_elementary_effects`.
 ///
 /// For the step from row k to row k+1 of a trajectory, the one factor i that changes gets
@@ -224,7 +224,7 @@ pub fn elementary_effects(
     }
     check_levels(levels)?;
     let delta = morris_delta(levels)?;
-    let rows = crate::design::morris_len(trajectories, d)?;
+    let rows = crate::morris_len(trajectories, d)?;
     if x.len() != rows || y.len() != rows {
         return Err(DesignError::ShapeMismatch {
             what: format!(
@@ -297,7 +297,7 @@ pub fn elementary_effects(
     Ok(effects)
 }
 
-/// Morris measures mu, mu_star, sigma and mu_star_conf from a [`crate::design::morris`] design
+/// Morris measures mu, mu_star, sigma and mu_star_conf from a [`crate::morris`] design
 /// and its outputs, as SALib's `morris.analyze(problem, X, Y, num_resamples, conf_level,
 /// num_levels)`.
 ///
@@ -413,8 +413,8 @@ fn sample_std_dev(values: &[f64]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::design::{morris, saltelli};
     use crate::ishigami::{analytic_indices, ishigami_rows, ishigami_unit, ISHIGAMI_A, ISHIGAMI_B};
+    use crate::{morris, saltelli};
 
     /// Ishigami & Homma (1990) with a = 7, b = 0.1: the Saltelli (2010) / Jansen (1999)
     /// estimates at N = 4096 must contain the analytic S1 = (0.3139, 0.4424, 0) and

@@ -19,7 +19,7 @@ use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 
 /// Seeded generator with portable derived draws (see the module documentation).
-pub(crate) struct DesignRng {
+pub struct DesignRng {
     inner: Pcg64,
 }
 
@@ -37,20 +37,20 @@ pub fn splitmix64(mut x: u64) -> u64 {
 /// For fixed `seed` and `domain` it is a bijection of `index` (`splitmix64` of a XOR with a
 /// constant), so two indices never share a stream; the domain constant keeps the streams of
 /// different uses (Monte Carlo points, Morris trajectories, bootstrap weights) apart.
-pub(crate) fn stream_seed(seed: u64, domain: u64, index: u64) -> u64 {
+pub fn stream_seed(seed: u64, domain: u64, index: u64) -> u64 {
     splitmix64(splitmix64(seed ^ domain) ^ index)
 }
 
 /// Domain of the Monte Carlo points: stream k gives the coordinates of run k.
-pub(crate) const MONTE_CARLO_DOMAIN: u64 = 0x4D43_5F50_4F49_4E54; // "MC_POINT"
+pub const MONTE_CARLO_DOMAIN: u64 = 0x4D43_5F50_4F49_4E54; // "MC_POINT"
 /// Domain of the Morris trajectories: stream t gives trajectory t.
-pub(crate) const MORRIS_DOMAIN: u64 = 0x4D4F_5252_4953_5452; // "MORRISTR"
+pub const MORRIS_DOMAIN: u64 = 0x4D4F_5252_4953_5452; // "MORRISTR"
 /// Domain of the Poisson bootstrap weights: stream b gives block b's weights.
-pub(crate) const BOOTSTRAP_DOMAIN: u64 = 0x504F_4953_534F_4E57; // "POISSONW"
+pub const BOOTSTRAP_DOMAIN: u64 = 0x504F_4953_534F_4E57; // "POISSONW"
 
 impl DesignRng {
     /// A generator whose whole stream is fixed by `seed`.
-    pub(crate) fn new(seed: u64) -> Self {
+    pub fn new(seed: u64) -> Self {
         Self {
             inner: Pcg64::seed_from_u64(seed),
         }
@@ -58,32 +58,32 @@ impl DesignRng {
 
     /// The generator of stream `index` of `domain` (see [`stream_seed`]): the draws of run,
     /// trajectory or block `index` alone, whatever else is generated.
-    pub(crate) fn for_stream(seed: u64, domain: u64, index: u64) -> Self {
+    pub fn for_stream(seed: u64, domain: u64, index: u64) -> Self {
         Self::new(stream_seed(seed, domain, index))
     }
 
     /// The next raw 64-bit output.
-    pub(crate) fn next_u64(&mut self) -> u64 {
+    pub fn next_u64(&mut self) -> u64 {
         self.inner.next_u64()
     }
 
     /// A uniform float in [0, 1): the top 53 bits of one output times 2^-53, so every value is
     /// an exact multiple of 2^-53 and 1.0 can never occur (the usual "53-bit" conversion, e.g.
     /// Vigna's recommendation for xoshiro outputs).
-    pub(crate) fn unit_f64(&mut self) -> f64 {
+    pub fn unit_f64(&mut self) -> f64 {
         const SCALE: f64 = 1.0 / (1u64 << 53) as f64;
         (self.next_u64() >> 11) as f64 * SCALE
     }
 
     /// A fair coin: the top bit of one output.
-    pub(crate) fn coin(&mut self) -> bool {
+    pub fn coin(&mut self) -> bool {
         self.next_u64() >> 63 == 1
     }
 
     /// A uniform integer in [0, bound), unbiased, by Lemire's multiply-and-reject method
     /// (D. Lemire, "Fast random integer generation in an interval", ACM TOMACS 29(1), 2019).
     /// `bound` must be at least 1; callers guarantee it.
-    pub(crate) fn below(&mut self, bound: u64) -> u64 {
+    pub fn below(&mut self, bound: u64) -> u64 {
         debug_assert!(bound > 0, "below() needs a positive bound");
         let bound = bound.max(1);
         let mut product = u128::from(self.next_u64()) * u128::from(bound);
@@ -100,14 +100,14 @@ impl DesignRng {
     }
 
     /// A uniform index in [0, bound) for `usize` bounds (`bound >= 1`).
-    pub(crate) fn below_usize(&mut self, bound: usize) -> usize {
+    pub fn below_usize(&mut self, bound: usize) -> usize {
         // usize is at most 64 bits on every supported target, so both casts are lossless.
         self.below(bound as u64) as usize
     }
 
     /// Uniform random permutation in place by the Fisher-Yates (Durstenfeld) shuffle, drawing
     /// one index per position from the last down to the second.
-    pub(crate) fn shuffle<T>(&mut self, items: &mut [T]) {
+    pub fn shuffle<T>(&mut self, items: &mut [T]) {
         for last in (1..items.len()).rev() {
             let other = self.below_usize(last + 1);
             items.swap(last, other);

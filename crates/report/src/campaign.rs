@@ -11,14 +11,14 @@
 //! The pooled correlation fits all of a parachute's points from all of its wind fields at
 //! once, as Figs. 14 and 15 plot them.
 
-use crate::case_run;
-use crate::error::Result;
-use crate::report::load::Finished;
-use crate::study::{ParamValue, Study};
+use crate::load::Finished;
 use sim_core::analysis::{self, Correlation, Reduction, SteadyStatePoint};
 use sim_core::run::RunSpec;
 use sim_core::wind::{TriangleWave, Wind};
 use sim_core::{Column, Trajectory};
+use sweep::case_run;
+use sweep::error::Result;
+use sweep::study::{ParamValue, Study};
 
 /// The altitudes at which the report quotes C_D,eff (Section I, conclusion 5; ft).
 pub const CD_EFF_ALTITUDES_FT: [f64; 2] = [230_000.0, 150_000.0];
@@ -203,7 +203,7 @@ fn row_values(study: &Study, finished: &Finished) -> Result<Vec<Vec<Option<Param
     let mut rows = vec![Vec::with_capacity(study.parameters.len()); n];
     for p in &study.parameters {
         let missing = || {
-            crate::study::InputError::new(format!(
+            sweep::study::InputError::new(format!(
                 "{}: runs.parquet has no column {:?} for parameter {:?}",
                 finished.dir.display(),
                 p.path,
@@ -226,7 +226,7 @@ fn row_values(study: &Study, finished: &Finished) -> Result<Vec<Vec<Option<Param
 }
 
 /// Rebuilds one run's specification from its parameter values (the one path of
-/// [`crate::case_run`]).
+/// [`sweep::case_run`]).
 fn spec_of(study: &Study, values: &[ParamValue]) -> Result<RunSpec, String> {
     let case = study.case_for(values)?;
     case_run::spec_of(case, &study.dir, &study.files)

@@ -27,15 +27,15 @@
 //! massive data streams", Google). Instead of drawing N blocks with replacement (which needs
 //! all N at hand), resample r gives block b an independent Poisson(1) weight w_rb, the number
 //! of times it would have been drawn, asymptotically the same as the multinomial counts. The
-//! weights of block b come from stream b of the bootstrap seed (`design::rng`), so they depend
+//! weights of block b come from stream b of the bootstrap seed (`crate::rng`), so they depend
 //! on the seed and the block index alone: not on the shard split, the thread count or the order
 //! a table was written in. Each resample's estimate is the weighted form of the point estimate
 //! (resamples whose weights are all zero are skipped); the interval half-width is SALib's,
 //! `Phi^-1(0.5 + conf_level / 2)` times the standard deviation (ddof = 1) of the estimates.
 
 use super::{confidence_multiplier, sample_std_dev, square, MorrisIndex, SobolIndex};
-use crate::design::rng::{DesignRng, BOOTSTRAP_DOMAIN};
-use crate::design::DesignError;
+use crate::rng::{DesignRng, BOOTSTRAP_DOMAIN};
+use crate::DesignError;
 
 /// Passes over the table the Sobol' estimator needs.
 pub const SOBOL_PASSES: usize = 4;
@@ -354,7 +354,7 @@ impl MorrisStream {
         if d == 0 {
             return Err(DesignError::ZeroDimensions);
         }
-        crate::design::check_levels(levels)?;
+        crate::check_levels(levels)?;
         let z = confidence_multiplier(conf_level, num_resamples)?;
         Ok(Self {
             d,
@@ -526,9 +526,9 @@ fn morris_streamed(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::design::{morris, saltelli};
     use crate::ishigami::{analytic_indices, ishigami_rows, ishigami_unit, ISHIGAMI_A, ISHIGAMI_B};
     use crate::sensitivity::{morris_indices, sobol_indices};
+    use crate::{morris, saltelli};
 
     /// Poisson(1): mean 1, variance 1, P(0) = 1/e; every weight from the same (seed, block).
     #[test]
@@ -638,7 +638,7 @@ mod tests {
         let mut trials = 0usize;
         for seed in 0..seeds {
             // i.i.d. base samples: A and B from a 2d-dimensional Monte Carlo design.
-            let base = crate::design::random(n, 2 * d, 1000 + seed).unwrap();
+            let base = crate::random(n, 2 * d, 1000 + seed).unwrap();
             let mut iid = Vec::with_capacity(n * (d + 2));
             for p in &base {
                 let (a, b) = p.split_at(d);
@@ -724,7 +724,7 @@ mod tests {
 
     /// E|EE_i| of Ishigami under the Morris design (as in the parent module's tests).
     fn exact_mu_star(factor: usize, levels: usize) -> f64 {
-        let delta = crate::design::morris_delta(levels).unwrap();
+        let delta = crate::morris_delta(levels).unwrap();
         let grid = |k: usize| k as f64 / (levels - 1) as f64;
         let half = levels / 2;
         let (mut total, mut count) = (0.0, 0.0);

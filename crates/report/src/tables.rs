@@ -7,11 +7,11 @@
 //! (the report's S = sqrt(mean((y - x)^2)), about y = x), `report_slope`,
 //! `report_standard_error_ft`.
 
-use crate::error::Result;
-use crate::output::{metadata_of, write_parquet_atomic, RUNS_ROW_GROUP};
-use crate::report::campaign::Campaign;
+use crate::campaign::Campaign;
 use polars::prelude::*;
 use std::path::Path;
+use sweep::error::Result;
+use sweep::output::{metadata_of, write_parquet_atomic, RUNS_ROW_GROUP};
 
 /// The column names of `correlation.parquet`, in order.
 pub const CORRELATION_COLUMNS: [&str; 9] = [

@@ -86,7 +86,7 @@ pub fn morris_trajectory(
 /// One Morris trajectory as integer grid levels: its start and the order and direction of
 /// its moves, from which any of its rows follows in O(d).
 #[derive(Debug, Clone)]
-pub(crate) struct MorrisTrajectory {
+pub struct MorrisTrajectory {
     levels: usize,
     start: Vec<usize>,
     moves_up: Vec<bool>,
@@ -95,7 +95,7 @@ pub(crate) struct MorrisTrajectory {
 
 impl MorrisTrajectory {
     /// Room for a trajectory of `d` factors on `levels` levels.
-    pub(crate) fn new(d: usize, levels: usize) -> Result<Self, DesignError> {
+    pub fn new(d: usize, levels: usize) -> Result<Self, DesignError> {
         if d == 0 {
             return Err(DesignError::ZeroDimensions);
         }
@@ -109,7 +109,7 @@ impl MorrisTrajectory {
     }
 
     /// Draws trajectory `t` of the design seeded with `seed` (see [`morris`]).
-    pub(crate) fn generate(&mut self, seed: u64, t: u64) {
+    pub fn generate(&mut self, seed: u64, t: u64) {
         let half = self.levels / 2;
         let mut rng = DesignRng::for_stream(seed, MORRIS_DOMAIN, t);
         for base in self.start.iter_mut() {
@@ -132,7 +132,7 @@ impl MorrisTrajectory {
 
     /// Row `step` (0..=d) in unit coordinates: the start with the first `step` factors of the
     /// order moved. Coordinates come from integer levels, so they sit exactly on the grid.
-    pub(crate) fn row(&self, step: usize) -> Vec<f64> {
+    pub fn row(&self, step: usize) -> Vec<f64> {
         let half = self.levels / 2;
         let grid_step_count = (self.levels - 1) as f64;
         let mut level = self.start.clone();

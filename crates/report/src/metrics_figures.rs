@@ -7,13 +7,13 @@
 //! a study of millions of runs reports in seconds. Scatter plots show at most
 //! [`MAX_SCATTER_POINTS`] runs (every k-th, in run order) so the SVGs stay small.
 
-use crate::error::Result;
-use crate::report::campaign_figures::Entry;
-use crate::report::load::Finished;
-use crate::report::plot::{color, Figure, Legend, Panel, Series};
-use crate::study::SamplerKind;
+use crate::campaign_figures::Entry;
+use crate::load::Finished;
+use crate::plot::{color, Figure, Legend, Panel, Series};
 use polars::prelude::*;
 use std::collections::BTreeMap;
+use sweep::error::Result;
+use sweep::study::SamplerKind;
 
 /// Most runs drawn in one scatter plot.
 pub const MAX_SCATTER_POINTS: usize = 5_000;
@@ -141,7 +141,7 @@ fn others_key(params: &[ParameterColumn], skip: usize, run: usize) -> String {
             let name = p.path.rsplit('.').next().unwrap_or(&p.path);
             let v = p.x[run];
             let shown = if p.categories.is_empty() {
-                crate::report::plot::tick(v)
+                crate::plot::tick(v)
             } else {
                 p.categories
                     .get(v as usize)

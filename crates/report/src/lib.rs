@@ -25,13 +25,13 @@ pub mod metrics_figures;
 pub mod plot;
 pub mod tables;
 
-use crate::error::Result;
-use crate::folder::{lock_existing, Access, STUDY};
-use crate::study::{InputError, ReportKind};
 use campaign_figures::Entry;
 use files::{write_atomic, Staging};
 use load::Finished;
 use std::path::{Path, PathBuf};
+use sweep::error::Result;
+use sweep::folder::{lock_existing, Access, STUDY};
+use sweep::study::{InputError, ReportKind};
 
 /// What a report wrote.
 #[derive(Debug, Clone, PartialEq)]

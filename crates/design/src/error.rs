@@ -81,7 +81,7 @@ pub enum DesignError {
         reason: String,
     },
 
-    /// An unknown distribution name was given to [`crate::design::Distribution::from_salib`].
+    /// An unknown distribution name was given to [`crate::Distribution::from_salib`].
     #[error(
         "unknown distribution {name:?}; expected one of \"unif\", \"norm\", \"lognorm\", \
          \"logunif\", \"truncnorm\""

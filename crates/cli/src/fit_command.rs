@@ -3,9 +3,10 @@
 //! process is using; 3 any other error. Results go to standard output, through
 //! `sweep::console` (a closed pipe is not an error).
 
-use crate::calibrate::{calibrate, FitOptions};
-use crate::config::Calibration;
+use crate::exit::{error_exit, finish_output, usage_error};
 use clap::{Parser, Subcommand};
+use fit::calibrate::{calibrate, FitOptions};
+use fit::config::Calibration;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use sweep::{errln, outln};
@@ -58,9 +59,9 @@ pub fn main_with_args(mut args: Vec<String>) -> ExitCode {
     }
     let cli = match Cli::try_parse_from(&args) {
         Ok(c) => c,
-        Err(e) => return sweep::cli::usage_error(e),
+        Err(e) => return usage_error(e),
     };
-    sweep::cli::finish_output(dispatch(cli.command).unwrap_or_else(sweep::cli::error_exit))
+    finish_output(dispatch(cli.command).unwrap_or_else(error_exit))
 }
 
 fn dispatch(command: Command) -> sweep::error::Result<ExitCode> {

@@ -1,5 +1,7 @@
-//! Experimental designs on the unit hypercube and the distributions that map them to parameter
-//! values.
+//! design: experimental designs on the unit hypercube, the distributions that map them to
+//! parameter values, and the sensitivity estimators ([`sensitivity`]) that read a model's
+//! outputs in the designs' row order (SALib's `sample` and `analyze` pairs). Pure
+//! arithmetic: no files, no threads.
 //!
 //! Designs return rows of coordinates in [0, 1)^d (Morris designs use the closed grid
 //! {0, 1/(p-1), ..., 1}); [`scale_samples`] turns them into parameter values through each
@@ -22,14 +24,18 @@
 //! trajectory t from its own stream. The Latin hypercube's column permutations couple all its
 //! points, so it is generated whole, sequentially from one generator.
 
+#![warn(missing_docs)]
+
 mod distributions;
 mod error;
 mod grid;
+pub mod ishigami;
 mod joe_kuo;
 mod monte_carlo;
 mod morris;
-pub(crate) mod rng;
+pub mod rng;
 mod saltelli;
+pub mod sensitivity;
 mod sobol;
 
 pub use distributions::{normal_cdf, normal_quantile, scale_samples, Distribution};
@@ -40,8 +46,10 @@ pub use morris::{morris, morris_delta, morris_len, morris_trajectory};
 pub use saltelli::{saltelli, saltelli_len};
 pub use sobol::{sobol, sobol_unscrambled, SobolSequence, SOBOL_MAX_DIMENSION};
 
-pub(crate) use morris::{check_levels, MorrisTrajectory};
-pub(crate) use saltelli::{saltelli_row, saltelli_sequence};
+pub use morris::MorrisTrajectory;
+pub use saltelli::{saltelli_row, saltelli_sequence};
+
+pub(crate) use morris::check_levels;
 
 /// Rejects empty designs and designs whose `n * d` coordinates overflow `usize`.
 fn check_shape(n: usize, d: usize, what: &'static str) -> Result<(), DesignError> {

@@ -2,8 +2,8 @@
 //! temporary sibling and is renamed; the whole `report/` folder is built beside the old one
 //! and swapped in at the end, so a failed report leaves the previous one intact.
 
-use crate::error::{IoContext, Result};
 use std::path::{Path, PathBuf};
+use sweep::error::{IoContext, Result};
 
 /// A hidden temporary sibling of `path` that keeps the extension `ext` (the bitmap backend
 /// chooses its encoder from it).
@@ -22,7 +22,7 @@ pub fn commit(tmp: &Path, path: &Path) -> Result<()> {
 
 /// Writes `bytes` to `path` atomically.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    crate::output::write_bytes_atomic(path, bytes)
+    sweep::output::write_bytes_atomic(path, bytes)
 }
 
 /// A report folder being built: `DIR/.report.<pid>.tmp/`, swapped in as `DIR/report/` by

@@ -2,10 +2,10 @@
 //! the report's with the difference (Section III table; Sections I and II); for any study,
 //! its set-up, a summary of every metric, the sensitivity table and every figure, linked.
 
-use crate::report::campaign::{Campaign, Group, CD_EFF_ALTITUDES_FT};
-use crate::report::campaign_figures::{group_label, Entry};
-use crate::report::load::Finished;
-use crate::report::tables::CORRELATION_COLUMNS;
+use crate::campaign::{Campaign, Group, CD_EFF_ALTITUDES_FT};
+use crate::campaign_figures::{group_label, Entry};
+use crate::load::Finished;
+use crate::tables::CORRELATION_COLUMNS;
 use polars::prelude::*;
 use std::fmt::Write;
 
@@ -80,7 +80,7 @@ pub fn campaign(c: &Campaign, entries: &[Entry]) -> String {
         out,
         "Written by `sweep report` (chutesweep {}) from the finished studies below; see \
          `docs/reproduction.md` for what each number means and every assumption behind it.\n",
-        crate::output::TOOL_VERSION
+        sweep::output::TOOL_VERSION
     );
     let _ = writeln!(
         out,
@@ -249,7 +249,7 @@ pub fn campaign(c: &Campaign, entries: &[Entry]) -> String {
     out
 }
 
-fn domain(p: &crate::study::ParameterSpec) -> String {
+fn domain(p: &sweep::study::ParameterSpec) -> String {
     if let Some(v) = &p.values {
         let shown: Vec<String> = v
             .iter()
@@ -347,9 +347,9 @@ pub fn metrics(
             out,
             "| `{name}` | {n} of {} | {} | {} | {} |",
             f.runs.height(),
-            crate::report::plot::tick(min.unwrap_or(f64::NAN)),
-            crate::report::plot::tick(mean.unwrap_or(f64::NAN)),
-            crate::report::plot::tick(max.unwrap_or(f64::NAN)),
+            crate::plot::tick(min.unwrap_or(f64::NAN)),
+            crate::plot::tick(mean.unwrap_or(f64::NAN)),
+            crate::plot::tick(max.unwrap_or(f64::NAN)),
         );
     }
     out.push('\n');
@@ -431,7 +431,7 @@ fn motion_table(out: &mut String, c: &Campaign) {
         "| parachute | model | motion of the runs | largest period spread | largest alpha spread (deg) | helix radius (ft) | glide ratio |\n|---|---|---|---|---|---|---|"
     );
     for g in &c.groups {
-        let runs: Vec<&crate::report::campaign::RunReduction> =
+        let runs: Vec<&crate::campaign::RunReduction> =
             g.runs.iter().map(|&i| &c.runs[i]).collect();
         let mut kinds: Vec<(String, usize)> = Vec::new();
         for r in &runs {
@@ -446,10 +446,9 @@ fn motion_table(out: &mut String, c: &Campaign) {
             .map(|(k, n)| format!("{n} {k}"))
             .collect::<Vec<_>>()
             .join(", ");
-        let values =
-            |f: &dyn Fn(&crate::report::campaign::RunReduction) -> Option<f64>| -> Vec<f64> {
-                runs.iter().filter_map(|r| f(r)).collect()
-            };
+        let values = |f: &dyn Fn(&crate::campaign::RunReduction) -> Option<f64>| -> Vec<f64> {
+            runs.iter().filter_map(|r| f(r)).collect()
+        };
         let spread = values(&|r| r.reduction.period_spread);
         let alpha = values(&|r| r.reduction.alpha_spread_deg);
         let radius = values(&|r| r.reduction.helix_radius_ft);

@@ -1,17 +1,17 @@
 //! Finding a finished study in an output folder: its manifest, its study file (the text the
 //! manifest keeps) and its tables, each one file or a partitioned dataset (`dataset`).
-//! Anything that makes the folder unusable is an [`InputError`](crate::study::InputError) (exit code 2) naming the
+//! Anything that makes the folder unusable is an [`InputError`](sweep::study::InputError) (exit code 2) naming the
 //! folder and what to do.
 
-use crate::dataset::{Table, RUNS, TRAJECTORIES};
-use crate::error::{Error, Result};
-use crate::manifest::Manifest;
-use crate::output::{read_parquet, TRAJECTORY_ROW_GROUP};
-use crate::study::{ReportKind, Study, StudyFile};
 use polars::prelude::*;
 use sim_core::trajectory::{Trajectory, TRAJECTORY_COLUMNS, TRAJECTORY_WIDTH};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use sweep::dataset::{Table, RUNS, TRAJECTORIES};
+use sweep::error::{Error, Result};
+use sweep::manifest::Manifest;
+use sweep::output::{read_parquet, TRAJECTORY_ROW_GROUP};
+use sweep::study::{ReportKind, Study, StudyFile};
 
 /// A finished study folder.
 #[derive(Debug, Clone)]
