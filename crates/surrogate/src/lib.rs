@@ -1,0 +1,14 @@
+//! surrogate: cheap models of expensive simulations, fitted on real runs, and the error each
+//! one makes on runs it was not fitted on.
+//!
+//! Both users of a surrogate in this workspace (the calibration's posterior in `fit`, the
+//! surrogate sensitivity indices in `sweep`) follow one rule: a number that comes from a
+//! surrogate travels with its error measured on real runs ([`validation`]), and a warning
+//! where that error is large. Models follow the shape config -> fit(data) -> fitted model, so a
+//! model that was never fitted cannot be asked anything. Pure arithmetic: no files, no threads
+//! of its own.
+#![warn(missing_docs)]
+
+pub mod validation;
+
+pub use validation::PredictionError;
