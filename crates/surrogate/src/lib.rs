@@ -9,6 +9,27 @@
 //! of its own.
 #![warn(missing_docs)]
 
+pub mod gp;
 pub mod validation;
 
+pub use gp::{Kriging, KrigingConfig};
 pub use validation::PredictionError;
+
+/// Why a surrogate could not be fitted or asked.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SurrogateError {
+    /// Data of the wrong shape (a caller's mistake, named).
+    #[error("surrogate data: {0}")]
+    Shape(String),
+    /// Too few points for the model.
+    #[error("a surrogate needs at least {need} points, got {have}")]
+    TooFewPoints {
+        /// Points given.
+        have: usize,
+        /// Points needed.
+        need: usize,
+    },
+    /// The fitting algorithm failed (e.g. a correlation matrix that cannot be factorised).
+    #[error("surrogate fit failed: {0}")]
+    Fit(String),
+}

@@ -1,0 +1,337 @@
+//! Kriging (Gaussian-process regression) of one output over the unit hypercube, on egobox's
+//! `egobox-gp` (ONERA): a constant mean and a Matern 5/2 correlation with one length scale
+//! per input, its hyper-parameters by maximum likelihood.
+//!
+//! Inputs are coordinates in [0, 1]^d (the caller maps parameter bounds onto them); egobox
+//! standardises inputs and output itself. Three steps, as linfa's estimators have them:
+//! [`KrigingConfig`] says how to fit, [`KrigingConfig::fit`] returns a [`Kriging`], and only a
+//! fitted model predicts. [`Kriging::refit`] keeps the length scales and takes new data (one
+//! factorisation, no likelihood search), which is what a sequential design needs between
+//! searches.
+//!
+//! Determinism: egobox starts its likelihood search from the given length scales plus, when
+//! `restarts >= 2`, a Latin hypercube of starts drawn from a fixed seed; with exactly one
+//! restart it would draw that start from the operating system's entropy, so
+//! [`KrigingConfig`] never asks for one. The same data give the same model on any number of
+//! threads.
+
+use crate::SurrogateError;
+use egobox_gp::correlation_models::Matern52Corr;
+use egobox_gp::mean_models::ConstantMean;
+use egobox_gp::{GaussianProcess, ThetaTuning};
+use linfa::prelude::{Dataset, Fit};
+use ndarray::{Array1, Array2};
+
+/// The egobox model behind [`Kriging`].
+type Gp = GaussianProcess<f64, ConstantMean, Matern52Corr>;
+
+/// How a Kriging model is fitted.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KrigingConfig {
+    /// Likelihood searches started from a seeded Latin hypercube of length scales, besides
+    /// the one started from the initial (or previous) length scales. 0 or at least 2.
+    pub restarts: usize,
+    /// Bounds of each correlation parameter theta (egobox's scale: correlation
+    /// exp(-theta d^2)-like in standardised inputs; small theta is a smooth response).
+    pub theta_bounds: (f64, f64),
+    /// Diagonal jitter relative to the correlation matrix's unit diagonal (0 interpolates;
+    /// egobox's default is 100 machine epsilons).
+    pub nugget: f64,
+}
+
+impl Default for KrigingConfig {
+    fn default() -> Self {
+        KrigingConfig {
+            restarts: 4,
+            theta_bounds: (1e-2, 1e2),
+            nugget: 1e-10,
+        }
+    }
+}
+
+/// A fitted Kriging model of one output.
+#[derive(Debug, Clone)]
+pub struct Kriging {
+    gp: Gp,
+    config: KrigingConfig,
+    dim: usize,
+    points: usize,
+}
+
+fn matrix(x: &[Vec<f64>], dim: usize) -> Result<Array2<f64>, SurrogateError> {
+    if let Some(row) = x.iter().find(|r| r.len() != dim) {
+        return Err(SurrogateError::Shape(format!(
+            "a point of {} coordinates where {dim} were expected",
+            row.len()
+        )));
+    }
+    Array2::from_shape_vec((x.len(), dim), x.concat())
+        .map_err(|e| SurrogateError::Shape(e.to_string()))
+}
+
+fn check_data(x: &[Vec<f64>], y: &[f64]) -> Result<usize, SurrogateError> {
+    let dim = x.first().map_or(0, Vec::len);
+    if dim == 0 {
+        return Err(SurrogateError::Shape("no points, or points without coordinates".into()));
+    }
+    if x.len() != y.len() {
+        return Err(SurrogateError::Shape(format!(
+            "{} points but {} values",
+            x.len(),
+            y.len()
+        )));
+    }
+    if x.len() < 2 {
+        return Err(SurrogateError::TooFewPoints {
+            have: x.len(),
+            need: 2,
+        });
+    }
+    if let Some(bad) = y.iter().find(|v| !v.is_finite()) {
+        return Err(SurrogateError::Shape(format!(
+            "the values to fit must be finite, got {bad}"
+        )));
+    }
+    Ok(dim)
+}
+
+impl KrigingConfig {
+    /// Fits a model to `y` at points `x` (each in [0, 1]^d), searching the length scales by
+    /// maximum likelihood from `theta_start` (one per input; `None`: egobox's 0.1 each).
+    pub fn fit(
+        &self,
+        x: &[Vec<f64>],
+        y: &[f64],
+        theta_start: Option<&[f64]>,
+    ) -> Result<Kriging, SurrogateError> {
+        let dim = check_data(x, y)?;
+        let init = match theta_start {
+            Some(t) if t.len() == dim => Array1::from_vec(t.to_vec()),
+            Some(t) => {
+                return Err(SurrogateError::Shape(format!(
+                    "{} starting length scales for {dim} inputs",
+                    t.len()
+                )))
+            }
+            None => Array1::from_elem(dim, 0.1),
+        };
+        let (lo, hi) = self.theta_bounds;
+        let tuning = ThetaTuning::Full {
+            init: init.mapv(|t| t.clamp(lo, hi)),
+            bounds: Array1::from_elem(dim, (lo, hi)),
+        };
+        self.fit_with(x, y, dim, tuning)
+    }
+
+    fn fit_with(
+        &self,
+        x: &[Vec<f64>],
+        y: &[f64],
+        dim: usize,
+        tuning: ThetaTuning<f64>,
+    ) -> Result<Kriging, SurrogateError> {
+        // One restart would be drawn from entropy (module comment): never ask for it.
+        let restarts = if self.restarts == 1 { 2 } else { self.restarts };
+        let data = Dataset::new(matrix(x, dim)?, Array1::from_vec(y.to_vec()));
+        let gp = Gp::params(ConstantMean::default(), Matern52Corr::default())
+            .theta_tuning(tuning)
+            .n_start(restarts)
+            .nugget(self.nugget.max(f64::EPSILON))
+            .fit(&data)
+            .map_err(|e| SurrogateError::Fit(e.to_string()))?;
+        Ok(Kriging {
+            gp,
+            config: self.clone(),
+            dim,
+            points: x.len(),
+        })
+    }
+}
+
+impl Kriging {
+    /// Number of inputs.
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
+
+    /// Number of points it was fitted on.
+    pub fn points(&self) -> usize {
+        self.points
+    }
+
+    /// The fitted correlation parameters, one per input.
+    pub fn theta(&self) -> Vec<f64> {
+        self.gp.theta().to_vec()
+    }
+
+    /// A model of new data with these length scales kept (no likelihood search).
+    pub fn refit(&self, x: &[Vec<f64>], y: &[f64]) -> Result<Kriging, SurrogateError> {
+        let dim = check_data(x, y)?;
+        if dim != self.dim {
+            return Err(SurrogateError::Shape(format!(
+                "points of {dim} coordinates for a model of {} inputs",
+                self.dim
+            )));
+        }
+        let fixed = ThetaTuning::Fixed(self.gp.theta().clone());
+        self.config.fit_with(x, y, dim, fixed)
+    }
+
+    /// The predictive mean and variance at each point.
+    pub fn predict(&self, x: &[Vec<f64>]) -> Result<Vec<(f64, f64)>, SurrogateError> {
+        if x.is_empty() {
+            return Ok(Vec::new());
+        }
+        let m = matrix(x, self.dim)?;
+        let (mean, var) = self
+            .gp
+            .predict_valvar(&m)
+            .map_err(|e| SurrogateError::Fit(e.to_string()))?;
+        Ok(mean.iter().zip(var.iter()).map(|(&m, &v)| (m, v)).collect())
+    }
+
+    /// The predictive means only (cheaper: no variance).
+    pub fn predict_mean(&self, x: &[Vec<f64>]) -> Result<Vec<f64>, SurrogateError> {
+        if x.is_empty() {
+            return Ok(Vec::new());
+        }
+        let m = matrix(x, self.dim)?;
+        let mean = self
+            .gp
+            .predict(&m)
+            .map_err(|e| SurrogateError::Fit(e.to_string()))?;
+        Ok(mean.to_vec())
+    }
+
+    /// Leave-one-out predictions of the data it was fitted on, with the length scales kept
+    /// (each point predicted by the model of the others), so the error is measured on runs
+    /// each prediction had not seen.
+    pub fn leave_one_out(&self, x: &[Vec<f64>], y: &[f64]) -> Result<Vec<f64>, SurrogateError> {
+        check_data(x, y)?;
+        if x.len() < 3 {
+            return Err(SurrogateError::TooFewPoints {
+                have: x.len(),
+                need: 3,
+            });
+        }
+        (0..x.len())
+            .map(|i| {
+                let (xs, ys): (Vec<Vec<f64>>, Vec<f64>) = x
+                    .iter()
+                    .zip(y)
+                    .enumerate()
+                    .filter(|(j, _)| *j != i)
+                    .map(|(_, (p, v))| (p.clone(), *v))
+                    .unzip();
+                let model = self.refit(&xs, &ys)?;
+                Ok(model.predict_mean(std::slice::from_ref(&x[i]))?[0])
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::PredictionError;
+
+    fn lattice(n: usize) -> Vec<Vec<f64>> {
+        // A rank-1 lattice in 2-D (Fibonacci), a space-filling design without randomness.
+        let golden = 0.618_033_988_749_894_9;
+        (0..n)
+            .map(|i| vec![(i as f64 + 0.5) / n as f64, (i as f64 * golden).fract()])
+            .collect()
+    }
+
+    fn branin_like(p: &[f64]) -> f64 {
+        (3.0 * p[0]).sin() + 0.5 * (2.0 * p[1] - 1.0).powi(2) + p[0] * p[1]
+    }
+
+    #[test]
+    fn interpolates_its_data_and_predicts_a_smooth_function() {
+        let x = lattice(30);
+        let y: Vec<f64> = x.iter().map(|p| branin_like(p)).collect();
+        let model = KrigingConfig::default().fit(&x, &y, None).unwrap();
+        // At the data: the mean is the data (to the jitter's effect, 1e-4 of the output's
+        // range of about 2), the variance (almost) zero.
+        for (p, (m, v)) in x.iter().zip(model.predict(&x).unwrap()) {
+            assert!((m - branin_like(p)).abs() < 2e-4, "{m} at {p:?}");
+            assert!(v < 1e-6, "variance {v} at a data point");
+        }
+        // Away from it, a smooth function of two inputs is predicted to 1 % of its range
+        // from 30 points.
+        let test = lattice(97);
+        let predicted = model.predict_mean(&test).unwrap();
+        let actual: Vec<f64> = test.iter().map(|p| branin_like(p)).collect();
+        let error = PredictionError::between(&predicted, &actual);
+        assert!(error.relative_rmse < 0.01, "{error:?}");
+    }
+
+    #[test]
+    fn variance_grows_away_from_the_data() {
+        let x: Vec<Vec<f64>> = (0..8).map(|i| vec![i as f64 / 20.0]).collect();
+        let y: Vec<f64> = x.iter().map(|p| (4.0 * p[0]).sin()).collect();
+        let model = KrigingConfig::default().fit(&x, &y, None).unwrap();
+        let far = model.predict(&[vec![0.9]]).unwrap()[0].1;
+        let near = model.predict(&[vec![0.175]]).unwrap()[0].1;
+        assert!(far > 10.0 * near, "near {near}, far {far}");
+    }
+
+    #[test]
+    fn refit_keeps_the_length_scales_and_leave_one_out_measures_unseen_points() {
+        let x = lattice(25);
+        let y: Vec<f64> = x.iter().map(|p| branin_like(p)).collect();
+        let model = KrigingConfig::default().fit(&x, &y, None).unwrap();
+        let shifted: Vec<f64> = y.iter().map(|v| v + 1.0).collect();
+        let again = model.refit(&x, &shifted).unwrap();
+        assert_eq!(again.theta(), model.theta());
+        let m = again.predict_mean(&[vec![0.3, 0.4]]).unwrap()[0];
+        let m0 = model.predict_mean(&[vec![0.3, 0.4]]).unwrap()[0];
+        assert!((m - m0 - 1.0).abs() < 1e-9, "a constant shift moves the mean by it");
+        let loo = model.leave_one_out(&x, &y).unwrap();
+        let error = PredictionError::between(&loo, &y);
+        // Not zero (each point unseen), yet small for a smooth function.
+        assert!(error.rmse > 1e-6 && error.relative_rmse < 0.1, "{error:?}");
+    }
+
+    #[test]
+    fn the_same_data_give_the_same_model_bit_for_bit() {
+        let x = lattice(20);
+        let y: Vec<f64> = x.iter().map(|p| branin_like(p)).collect();
+        let a = KrigingConfig::default().fit(&x, &y, None).unwrap();
+        let one = rayon_pool(1).install(|| KrigingConfig::default().fit(&x, &y, None).unwrap());
+        let probe = lattice(7);
+        let bits = |m: &Kriging| -> Vec<u64> {
+            m.predict(&probe)
+                .unwrap()
+                .iter()
+                .flat_map(|(m, v)| [m.to_bits(), v.to_bits()])
+                .collect()
+        };
+        assert_eq!(bits(&a), bits(&one));
+        assert_eq!(a.theta(), one.theta());
+    }
+
+    fn rayon_pool(threads: usize) -> rayon::ThreadPool {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+    }
+
+    #[test]
+    fn bad_data_are_errors_not_panics() {
+        let config = KrigingConfig::default();
+        assert!(matches!(
+            config.fit(&[vec![0.5]], &[1.0], None),
+            Err(SurrogateError::TooFewPoints { .. })
+        ));
+        assert!(config.fit(&[vec![0.1], vec![0.2]], &[1.0], None).is_err());
+        assert!(config
+            .fit(&[vec![0.1], vec![0.2]], &[1.0, f64::NAN], None)
+            .is_err());
+        assert!(config
+            .fit(&[vec![0.1], vec![0.2, 0.3]], &[1.0, 2.0], None)
+            .is_err());
+    }
+}
