@@ -40,6 +40,11 @@ enum Command {
         /// Worker threads (default: one per core).
         #[arg(long)]
         threads: Option<usize>,
+        /// After the search, sample the parameters given the targets on the surrogates,
+        /// check the draws on the real model and rank the candidate observations
+        /// (posterior.parquet, posterior-corner.png/.svg, fit.json's `posterior`).
+        #[arg(long)]
+        posterior: bool,
     },
     /// Check a calibration file without running it.
     Validate {
@@ -64,19 +69,63 @@ pub fn main_with_args(mut args: Vec<String>) -> ExitCode {
     finish_output(dispatch(cli.command).unwrap_or_else(error_exit))
 }
 
+/// The posterior's summary: the table in words, the real-model check, the candidates.
+fn print_posterior(p: &fit::posterior::PosteriorReport) {
+    outln!("posterior: {} draws on the surrogates", p.draws);
+    for line in &p.table {
+        outln!("  {line}");
+    }
+    let c = &p.real_check;
+    outln!(
+        "  checked on the real model: {} draws re-run, {} meet every target of the likelihood, {} failed",
+        c.draws,
+        c.meet_targets,
+        c.failed
+    );
+    for col in c.columns.iter().filter(|col| col.in_likelihood) {
+        outln!(
+            "    surrogate error of {}: RMSE {:.4} ({:.2} of its tolerance)",
+            col.column,
+            col.rmse,
+            col.rmse_over_tolerance
+        );
+    }
+    if !p.candidates.is_empty() {
+        outln!("  which added observation would fix what is loose (predicted sd over today's, mean over the loose parameters):");
+        for cand in &p.candidates {
+            outln!(
+                "    {}. {} (+- {}): {:.2}{}",
+                cand.rank,
+                cand.name,
+                cand.tolerance,
+                cand.mean_ratio_over_loose,
+                if cand.would_fix.is_empty() {
+                    String::new()
+                } else {
+                    format!(", would fix {}", cand.would_fix.join(", "))
+                }
+            );
+        }
+    }
+    for w in &p.warnings {
+        errln!("warning: posterior: {w}");
+    }
+}
+
 fn dispatch(command: Command) -> sweep::error::Result<ExitCode> {
     match command {
         Command::Validate { file } => {
             let cal = Calibration::load(&file)?;
             outln!(
-                "{}: ok: solver {}, {} parameter(s), {} target value(s), {} scenario(s), at most {} evaluations ({} simulation runs)",
+                "{}: ok: solver {}, {} parameter(s), {} target value(s), {} scenario(s), {} candidate observation(s), at most {} evaluations ({} simulation runs)",
                 file.display(),
                 cal.section.solver.name(),
                 cal.parameters.len(),
                 cal.residual_count(),
                 cal.scenarios.len(),
+                cal.candidates.len(),
                 cal.section.max_evaluations,
-                cal.section.max_evaluations * cal.scenarios.len()
+                cal.section.max_evaluations * cal.runs_per_evaluation()
             );
             Ok(ExitCode::SUCCESS)
         }
@@ -87,6 +136,7 @@ fn dispatch(command: Command) -> sweep::error::Result<ExitCode> {
             force,
             quiet,
             threads,
+            posterior,
         } => {
             let cal = Calibration::load(&file)?;
             let out_dir = out.unwrap_or_else(|| Path::new("results").join(&cal.section.name));
@@ -98,6 +148,7 @@ fn dispatch(command: Command) -> sweep::error::Result<ExitCode> {
                     force,
                     quiet,
                     threads,
+                    posterior,
                 },
             )?;
             if !quiet {
@@ -127,10 +178,19 @@ fn dispatch(command: Command) -> sweep::error::Result<ExitCode> {
                 for (path, value) in &report.parameters {
                     outln!("  {path} = {value:.6}");
                 }
-                outln!("  -> {}", out_dir.display());
-                if !report.targets_met {
-                    errln!("warning: not every target was reached; best.toml holds the best coefficients found");
+                if let Some(p) = &report.posterior {
+                    print_posterior(p);
                 }
+                outln!("  -> {}", out_dir.display());
+            }
+            if report.best_evaluation.is_none() {
+                errln!(
+                    "error: every one of the {} evaluations failed, most often: {}; no calibrated parachute was written",
+                    report.evaluations,
+                    report.failures.first().map_or("-", |f| f.reason.as_str())
+                );
+            } else if !report.targets_met && !quiet {
+                errln!("warning: not every target was reached; best.toml holds the best coefficients found");
             }
             Ok(if report.targets_met {
                 ExitCode::SUCCESS

@@ -1,27 +1,37 @@
 //! Running a calibration into its output folder: `evaluations.parquet` (every evaluation),
 //! `best.toml` (the calibrated parachute file), `fit.json` (targets, parameters, counts,
-//! solver, termination, confidence intervals).
+//! solver, termination, surrogates, confidence intervals, the posterior).
 //!
-//! While running, `.fit/evaluations.jsonl` (one line per evaluation, flushed) and
-//! `.fit/checkpoint.bin` (argmin's solver state after each iteration) let `--resume`
-//! continue: argmin restarts from the checkpoint and every evaluation already done is
-//! answered from the journal, so the resumed calibration follows the same path.
+//! While running, `.fit/evaluations.jsonl` holds one line per evaluation, flushed. `--resume`
+//! runs the solver again from its start and answers every evaluation already made from that
+//! journal: every solver here is deterministic (seeded, and a function of the evaluations it
+//! has seen), so the resumed calibration retraces the interrupted one's path exactly and then
+//! goes on. A damaged journal line (cut short by a kill, edited by hand) is dropped and said;
+//! what it held is computed again, the same way. A missing journal means every evaluation is
+//! computed again, and is said too. Nothing is mixed: the journal is the only state.
 
 use crate::config::{Calibration, Goal, SolverKind, TargetKind};
-use crate::objective::{Evaluation, Objective};
-use crate::solvers;
-use polars::prelude::*;
+use crate::objective::{CalibrationScoring, Evaluation, Objective};
+use crate::outputs;
+use crate::posterior::{self, PosteriorReport};
+use crate::search::SearchSettings;
+use crate::solvers::{self, SolverOptions};
+use crate::surrogates::ModelReport;
 use serde::Serialize;
-use std::path::{Path, PathBuf};
+use std::collections::BTreeMap;
+use std::path::PathBuf;
 use std::time::{Instant, SystemTime};
 use sweep::error::{Error, IoContext, Result};
+use sweep::errln;
 use sweep::folder::{claim, Intent, CALIBRATION};
-use sweep::output::{write_parquet_atomic, TOOL_VERSION};
-use sweep::paths;
-use toml::Value;
+use sweep::output::TOOL_VERSION;
+
+/// Most worker threads: beyond this the threads cost memory and start-up, not speed (a
+/// calibration runs at most one evaluation's scenarios, or one batch, at a time).
+pub const MAX_THREADS: usize = 1_024;
 
 /// How to run.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct FitOptions {
     /// Output folder.
     pub out_dir: PathBuf,
@@ -33,6 +43,8 @@ pub struct FitOptions {
     pub quiet: bool,
     /// Worker threads (None: one per core).
     pub threads: Option<usize>,
+    /// Sample the posterior after the search (`--posterior`).
+    pub posterior: bool,
 }
 
 /// `fit.json`.
@@ -52,28 +64,45 @@ pub struct FitReport {
     pub targets_met: bool,
     /// Each target value with what was achieved.
     pub targets: Vec<TargetReport>,
-    /// Fitted value of each parameter path.
-    pub parameters: std::collections::BTreeMap<String, f64>,
+    /// Fitted value of each parameter path (empty when every evaluation failed).
+    pub parameters: BTreeMap<String, f64>,
     /// Standard errors and 95 % half-widths from the Jacobian (gauss-newton), by path.
-    pub confidence_intervals: Option<std::collections::BTreeMap<String, Option<Interval>>>,
-    /// Objective evaluations used.
+    pub confidence_intervals: Option<BTreeMap<String, Option<Interval>>>,
+    /// Objective evaluations of the search.
     pub evaluations: usize,
-    /// Simulation runs used (evaluations times scenarios).
+    /// Simulation runs of the search (evaluations times runs per evaluation).
     pub simulation_runs: usize,
-    /// The evaluation chosen as best.
-    pub best_evaluation: usize,
+    /// Evaluations that failed (a run failed, or a target was undefined), of the search.
+    pub failed_evaluations: usize,
+    /// Why they failed, by reason, most frequent first.
+    pub failures: Vec<FailureCount>,
+    /// The evaluation chosen as best (none when every evaluation failed).
+    pub best_evaluation: Option<usize>,
     /// Its cost.
-    pub best_cost: f64,
+    pub best_cost: Option<f64>,
     /// Seed.
     pub seed: u64,
+    /// The surrogate solver's models at its end: evaluations and cross-validated error.
+    pub surrogates: Option<Vec<ModelReport>>,
     /// A twin experiment's true values, by path.
-    pub twin: Option<std::collections::BTreeMap<String, f64>>,
+    pub twin: Option<BTreeMap<String, f64>>,
+    /// The posterior (`--posterior`).
+    pub posterior: Option<PosteriorReport>,
     /// Start and end (RFC 3339, UTC), wall time (s).
     pub start_time: String,
     /// End time.
     pub end_time: String,
     /// Wall time of this attempt (s).
     pub wall_time_s: f64,
+}
+
+/// How many evaluations failed for one reason.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct FailureCount {
+    /// The reason.
+    pub reason: String,
+    /// How many evaluations.
+    pub evaluations: usize,
 }
 
 /// A parameter's uncertainty.
@@ -108,27 +137,24 @@ pub struct TargetReport {
     pub within_tolerance: bool,
 }
 
-const WORK: &str = ".fit";
+pub(crate) const WORK: &str = ".fit";
 
 /// Runs a calibration; returns its report. A twin experiment first simulates its true
 /// coefficients to make the target values.
 pub fn calibrate(cal: &Calibration, opts: &FitOptions) -> Result<FitReport> {
-    if opts.threads == Some(0) {
-        return Err(Error::input("--threads: expected at least 1"));
-    }
-    let mut cal = cal.clone();
-    if let Some(truth) = cal.twin.clone() {
-        let truth_eval =
-            Objective::new(&cal, None, indicatif::ProgressBar::hidden())?.evaluate(&truth);
-        if let Some(e) = &truth_eval.error {
-            return Err(Error::input(format!(
-                "{}: fit.twin: the true values do not give a valid run: {e}",
-                cal.file.display()
-            )));
+    let threads = match opts.threads {
+        Some(0) => return Err(Error::input("--threads: expected at least 1")),
+        Some(n) if n > MAX_THREADS => {
+            return Err(Error::input(format!("--threads {n}: at most {MAX_THREADS} (a calibration runs one evaluation's scenarios, or one batch, at a time; more threads than that only cost memory)")))
         }
-        cal.set_twin_targets(&truth_eval.achieved)?;
-    }
-    let cal = &cal;
+        Some(n) => n,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| Error::Internal(format!("cannot start worker threads: {e}")))?;
+    let cal = pool.install(|| with_twin_targets(cal))?;
     let started = SystemTime::now();
     let clock = Instant::now();
     // The folder is this process's until the calibration returns (docs/reliability.md).
@@ -137,13 +163,170 @@ pub fn calibrate(cal: &Calibration, opts: &FitOptions) -> Result<FitReport> {
         Intent::of_flags(opts.resume, opts.force),
         &CALIBRATION,
     )?;
-    if opts.resume && opts.out_dir.join("fit.json").is_file() && !opts.out_dir.join(WORK).is_dir() {
+    let journal = prepare_work(&cal, opts)?;
+    let bar = progress_bar(&cal, opts);
+    let objective = Objective::new(&cal, Some(journal.path.clone()), bar.clone())?;
+    journal.report(objective.replay(), &bar);
+    let termination = pool.install(|| solvers::run(&solver_options(&cal), &objective, bar.clone()))?;
+    let search_evaluations = objective.len();
+    let best = objective
+        .best_of_first(search_evaluations)
+        .filter(Evaluation::is_ok);
+    let confidence = match (&best, cal.section.solver) {
+        (Some(best), SolverKind::GaussNewton) => {
+            // Up to n more evaluations; allowed past the budget, since they are reported.
+            let extra = Objective::new(&cal, None, indicatif::ProgressBar::hidden())?;
+            pool.install(|| solvers::confidence(&extra, &best.params)).ok()
+        }
+        _ => None,
+    };
+    let surrogates = match cal.section.solver {
+        SolverKind::Surrogate => Some(pool.install(|| {
+            crate::search::final_models(&objective, &search_settings(&cal))
+        })?),
+        _ => None,
+    };
+    let posterior = match (opts.posterior, &best) {
+        (true, Some(_)) => Some(pool.install(|| posterior::run(&cal, &objective, &bar))?),
+        (true, None) => {
+            errln!("warning: no evaluation of the search ran: the posterior needs at least one that defined every target; none sampled");
+            None
+        }
+        (false, _) => None,
+    };
+    bar.finish_and_clear();
+    let evaluations = objective.evaluations();
+    outputs::write_evaluations(&cal, &objective, &evaluations, search_evaluations, &opts.out_dir)?;
+    if let Some(best) = &best {
+        outputs::write_best_toml(&cal, best, search_evaluations, &termination, &opts.out_dir)?;
+    }
+    if let Some(p) = &posterior {
+        outputs::write_posterior(&cal, &p.draws, &opts.out_dir)?;
+        outputs::draw_corner(&cal, &p.draws, best.as_ref(), &opts.out_dir)?;
+    }
+    let report = FitReport {
+        version: TOOL_VERSION.into(),
+        name: cal.section.name.clone(),
+        file: std::fs::canonicalize(&cal.file)
+            .unwrap_or_else(|_| cal.file.clone())
+            .display()
+            .to_string(),
+        solver: cal.section.solver.name().into(),
+        termination: match &best {
+            Some(_) => termination.reason.clone(),
+            None => format!(
+                "every evaluation failed ({}); no calibrated parachute was written",
+                termination.reason
+            ),
+        },
+        targets_met: termination.targets_met && best.is_some(),
+        targets: target_reports(&cal, best.as_ref()),
+        parameters: best
+            .iter()
+            .flat_map(|b| cal.parameters.iter().zip(&b.params))
+            .map(|(p, v)| (p.path.clone(), *v))
+            .collect(),
+        confidence_intervals: confidence.map(|c| {
+            cal.parameters
+                .iter()
+                .zip(c)
+                .map(|(p, ci)| {
+                    let interval = ci.map(|(se, hw)| Interval {
+                        standard_error: se,
+                        half_width_95: hw,
+                    });
+                    (p.path.clone(), interval)
+                })
+                .collect()
+        }),
+        evaluations: search_evaluations,
+        simulation_runs: search_evaluations * cal.runs_per_evaluation(),
+        failed_evaluations: evaluations[..search_evaluations]
+            .iter()
+            .filter(|e| !e.is_ok())
+            .count(),
+        failures: failure_counts(&evaluations[..search_evaluations]),
+        best_evaluation: best.as_ref().map(|b| b.evaluation),
+        best_cost: best.as_ref().map(|b| b.cost),
+        seed: cal.section.seed,
+        surrogates,
+        twin: cal.twin.as_ref().map(|t| {
+            cal.parameters
+                .iter()
+                .zip(t)
+                .map(|(p, v)| (p.path.clone(), *v))
+                .collect()
+        }),
+        posterior: posterior.map(|p| p.report),
+        start_time: humantime::format_rfc3339_seconds(started).to_string(),
+        end_time: humantime::format_rfc3339_seconds(SystemTime::now()).to_string(),
+        wall_time_s: clock.elapsed().as_secs_f64(),
+    };
+    sweep::output::write_json_atomic(&opts.out_dir.join("fit.json"), &report)?;
+    std::fs::remove_dir_all(opts.out_dir.join(WORK)).ok();
+    Ok(report)
+}
+
+/// The calibration with a twin experiment's targets made by simulating its truth.
+fn with_twin_targets(cal: &Calibration) -> Result<Calibration> {
+    let mut cal = cal.clone();
+    if let Some(truth) = cal.twin.clone() {
+        let (achieved, _, error) = CalibrationScoring { calibration: &cal }.measure(&truth);
+        if let Some(e) = error {
+            return Err(Error::input(format!(
+                "{}: fit.twin: the true values do not give a valid run: {e}",
+                cal.file.display()
+            )));
+        }
+        cal.set_twin_targets(&achieved)?;
+    }
+    Ok(cal)
+}
+
+/// The journal of this attempt, and what to say about it.
+struct Journal {
+    path: PathBuf,
+    resumed: bool,
+    existed: bool,
+}
+
+impl Journal {
+    /// Says what replaying the journal found: dropped lines, or no journal to resume.
+    fn report(&self, replay: &crate::objective::Replay, bar: &indicatif::ProgressBar) {
+        let say = |line: String| {
+            if bar.is_hidden() {
+                errln!("{line}");
+            } else {
+                bar.suspend(|| errln!("{line}"));
+            }
+        };
+        if self.resumed && !self.existed {
+            say(format!("warning: --resume: no journal ({}); every evaluation is computed again (the result is the same, only slower)", self.path.display()));
+        }
+        if let Some(first) = replay.dropped_lines.first() {
+            say(format!(
+                "warning: {}: line {first} could not be read (cut short by a kill, or edited){}; {} evaluation(s) replayed, the rest computed again the same way",
+                self.path.display(),
+                match replay.dropped_lines.len() {
+                    1 => String::new(),
+                    n => format!(", and {} line(s) after it were dropped with it", n - 1),
+                },
+                replay.replayed
+            ));
+        }
+    }
+}
+
+/// The work folder: refuses a finished calibration or a changed file on `--resume`, and
+/// records which calibration the journal belongs to.
+fn prepare_work(cal: &Calibration, opts: &FitOptions) -> Result<Journal> {
+    let work = opts.out_dir.join(WORK);
+    if opts.resume && opts.out_dir.join("fit.json").is_file() && !work.is_dir() {
         return Err(Error::input(format!("{}: --resume: this calibration already finished (fit.json); use --force to run it again", opts.out_dir.display())));
     }
-    let work = opts.out_dir.join(WORK);
     std::fs::create_dir_all(&work).on(&work, "create")?;
     // The journal records which calibration it belongs to; resuming another one is refused.
-    let identity = opts.out_dir.join(WORK).join("calibration.toml");
+    let identity = work.join("calibration.toml");
     if opts.resume && identity.is_file() {
         let before = std::fs::read_to_string(&identity).on(&identity, "read")?;
         if before != cal.text {
@@ -151,6 +334,15 @@ pub fn calibrate(cal: &Calibration, opts: &FitOptions) -> Result<FitReport> {
         }
     }
     sweep::output::write_bytes_atomic(&identity, cal.text.as_bytes())?;
+    let path = work.join("evaluations.jsonl");
+    Ok(Journal {
+        existed: path.is_file(),
+        resumed: opts.resume,
+        path,
+    })
+}
+
+fn progress_bar(cal: &Calibration, opts: &FitOptions) -> indicatif::ProgressBar {
     let bar = if opts.quiet {
         indicatif::ProgressBar::hidden()
     } else {
@@ -162,76 +354,55 @@ pub fn calibrate(cal: &Calibration, opts: &FitOptions) -> Result<FitReport> {
         )
         .expect("valid template"),
     );
-    let objective = Objective::new(
-        cal,
-        Some(opts.out_dir.join(WORK).join("evaluations.jsonl")),
-        bar.clone(),
-    )?;
-    let threads = opts
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.max(1))
-        .build()
-        .map_err(|e| Error::Internal(format!("cannot start worker threads: {e}")))?;
-    let termination = pool.install(|| {
-        solvers::run(
-            cal.section.solver,
-            &objective,
-            opts.out_dir.join(WORK).join("checkpoint.bin"),
-            cal.section.seed,
-            cal.section.particles,
-            bar.clone(),
-        )
-    })?;
-    let Some(best) = objective.best() else {
-        return Err(Error::Internal(
-            "no evaluation was made (max_evaluations too small?)".to_string(),
-        ));
-    };
-    let confidence = if cal.section.solver == SolverKind::GaussNewton {
-        // Up to n more evaluations; allowed past the budget, since they are reported.
-        let extra = Objective::new(cal, None, indicatif::ProgressBar::hidden())?;
-        pool.install(|| solvers::confidence(&extra, &best.params))
-            .ok()
-    } else {
-        None
-    };
-    bar.finish_and_clear();
-    let evaluations = objective.evaluations();
-    write_evaluations(
-        cal,
-        &objective,
-        &evaluations,
-        &opts.out_dir.join("evaluations.parquet"),
-    )?;
-    write_best_toml(
-        cal,
-        &best,
-        evaluations.len(),
-        &termination,
-        &opts.out_dir.join("best.toml"),
-    )?;
-    let columns = objective.column_names();
+    bar
+}
+
+/// The surrogate solver's settings of this calibration: the file's, or the defaults.
+pub(crate) fn search_settings(cal: &Calibration) -> SearchSettings {
+    let d = cal.parameters.len();
+    let mut s = SearchSettings::defaults(
+        d,
+        cal.section.max_evaluations,
+        cal.runs_per_evaluation(),
+        cal.section.seed,
+    );
+    if let Some(n) = cal.section.initial_design {
+        s.initial_design = n;
+    }
+    if let Some(b) = cal.section.batch {
+        s.batch = b;
+    }
+    s.models.max_points = cal.posterior.surrogate_points;
+    s
+}
+
+fn solver_options(cal: &Calibration) -> SolverOptions {
+    SolverOptions {
+        kind: cal.section.solver,
+        seed: cal.section.seed,
+        particles: cal.section.particles,
+        search: (cal.section.solver == SolverKind::Surrogate).then(|| search_settings(cal)),
+    }
+}
+
+fn target_reports(cal: &Calibration, best: Option<&Evaluation>) -> Vec<TargetReport> {
     let mut targets = Vec::new();
     let mut j = 0;
     for t in &cal.targets {
         for (goal, name) in t.goals().into_iter().zip(t.columns()) {
-            let achieved = best.achieved[j];
+            let goal = goal.expect("twin targets simulated before the calibration");
+            let achieved = best.and_then(|b| b.achieved[j]);
             let (value, at_least, at_most) = match goal {
                 Goal::Value(v) => (Some(v), None, None),
                 Goal::Bounds { at_least, at_most } => (None, at_least, at_most),
             };
             targets.push(TargetReport {
-                metric: if matches!(t.kind, TargetKind::Scalar(..)) {
+                metric: if matches!(t.kind, TargetKind::Scalar { .. }) {
                     t.metric_name()
                 } else {
                     name.clone()
                 },
-                statistic: match t.kind {
-                    TargetKind::Scalar(_, s) => s.name().into(),
-                    _ => "mean".into(),
-                },
+                statistic: t.statistic_name().into(),
                 column: name,
                 value,
                 at_least,
@@ -243,246 +414,24 @@ pub fn calibrate(cal: &Calibration, opts: &FitOptions) -> Result<FitReport> {
             j += 1;
         }
     }
-    debug_assert_eq!(j, columns.len());
-    let parameters = cal
-        .parameters
-        .iter()
-        .zip(&best.params)
-        .map(|(p, v)| (p.path.clone(), *v))
+    targets
+}
+
+/// Failed evaluations by reason, most frequent first (then by reason, for a fixed order).
+fn failure_counts(evals: &[Evaluation]) -> Vec<FailureCount> {
+    let mut counts: BTreeMap<&str, usize> = BTreeMap::new();
+    for e in evals {
+        if let Some(reason) = &e.error {
+            *counts.entry(reason.as_str()).or_default() += 1;
+        }
+    }
+    let mut out: Vec<FailureCount> = counts
+        .into_iter()
+        .map(|(reason, evaluations)| FailureCount {
+            reason: reason.to_string(),
+            evaluations,
+        })
         .collect();
-    let confidence_intervals = confidence.map(|c| {
-        cal.parameters
-            .iter()
-            .zip(c)
-            .map(|(p, ci)| {
-                (
-                    p.path.clone(),
-                    ci.map(|(se, hw)| Interval {
-                        standard_error: se,
-                        half_width_95: hw,
-                    }),
-                )
-            })
-            .collect()
-    });
-    let wall = clock.elapsed().as_secs_f64();
-    let report = FitReport {
-        version: TOOL_VERSION.into(),
-        name: cal.section.name.clone(),
-        file: std::fs::canonicalize(&cal.file)
-            .unwrap_or_else(|_| cal.file.clone())
-            .display()
-            .to_string(),
-        solver: cal.section.solver.name().into(),
-        termination: termination.reason.clone(),
-        targets_met: termination.targets_met,
-        targets,
-        parameters,
-        confidence_intervals,
-        evaluations: evaluations.len(),
-        simulation_runs: evaluations.len() * cal.scenarios.len(),
-        best_evaluation: best.evaluation,
-        best_cost: best.cost,
-        seed: cal.section.seed,
-        twin: cal.twin.as_ref().map(|t| {
-            cal.parameters
-                .iter()
-                .zip(t)
-                .map(|(p, v)| (p.path.clone(), *v))
-                .collect()
-        }),
-        start_time: humantime::format_rfc3339_seconds(started).to_string(),
-        end_time: humantime::format_rfc3339_seconds(SystemTime::now()).to_string(),
-        wall_time_s: wall,
-    };
-    let path = opts.out_dir.join("fit.json");
-    sweep::output::write_json_atomic(&path, &report)?;
-    std::fs::remove_dir_all(opts.out_dir.join(WORK)).ok();
-    Ok(report)
-}
-
-fn write_evaluations(
-    cal: &Calibration,
-    objective: &Objective,
-    evals: &[Evaluation],
-    path: &Path,
-) -> Result<()> {
-    let n = evals.len();
-    let mut columns = vec![Column::new(
-        "evaluation".into(),
-        evals
-            .iter()
-            .map(|e| e.evaluation as u64)
-            .collect::<Vec<u64>>(),
-    )];
-    for (i, p) in cal.parameters.iter().enumerate() {
-        columns.push(Column::new(
-            p.path.as_str().into(),
-            evals.iter().map(|e| e.params[i]).collect::<Vec<f64>>(),
-        ));
-    }
-    for (j, name) in objective.column_names().iter().enumerate() {
-        columns.push(Column::new(
-            name.as_str().into(),
-            evals
-                .iter()
-                .map(|e| e.achieved[j])
-                .collect::<Vec<Option<f64>>>(),
-        ));
-    }
-    columns.push(Column::new(
-        "cost".into(),
-        evals.iter().map(|e| e.cost).collect::<Vec<f64>>(),
-    ));
-    columns.push(Column::new(
-        "status".into(),
-        evals
-            .iter()
-            .map(|e| if e.error.is_none() { "ok" } else { "failed" })
-            .collect::<Vec<&str>>(),
-    ));
-    columns.push(Column::new(
-        "error".into(),
-        evals
-            .iter()
-            .map(|e| e.error.as_deref())
-            .collect::<Vec<Option<&str>>>(),
-    ));
-    let mut df = DataFrame::new(n, columns)?;
-    let metadata = vec![
-        ("chutesweep.version".to_string(), TOOL_VERSION.to_string()),
-        ("chutesweep.table".to_string(), "evaluations".to_string()),
-        ("chutesweep.fit".to_string(), cal.section.name.clone()),
-        (
-            "chutesweep.units".to_string(),
-            sweep::output::UNITS_NOTE.to_string(),
-        ),
-    ];
-    write_parquet_atomic(path, &mut df, &metadata, 4096)
-}
-
-/// `target` relative to folder `from` when both are absolute (for portable table paths).
-fn relative(target: &Path, from: &Path) -> PathBuf {
-    let (Ok(target), Ok(from)) = (std::path::absolute(target), std::path::absolute(from)) else {
-        return target.to_path_buf();
-    };
-    let t: Vec<_> = target.components().collect();
-    let f: Vec<_> = from.components().collect();
-    let common = t.iter().zip(&f).take_while(|(a, b)| a == b).count();
-    let mut out = PathBuf::new();
-    for _ in common..f.len() {
-        out.push("..");
-    }
-    for c in &t[common..] {
-        out.push(c);
-    }
+    out.sort_by(|a, b| b.evaluations.cmp(&a.evaluations).then(a.reason.cmp(&b.reason)));
     out
-}
-
-/// `best.toml`: the parachute with the best evaluation's values (of `evaluations` run).
-fn write_best_toml(
-    cal: &Calibration,
-    best: &Evaluation,
-    evaluations: usize,
-    termination: &solvers::Termination,
-    path: &Path,
-) -> Result<()> {
-    let mut case = cal.base.clone();
-    for (p, v) in cal.parameters.iter().zip(&best.params) {
-        paths::set(&mut case, &p.path, Value::Float(*v));
-    }
-    let Some(Value::Table(mut parachute)) = case.get("parachute").cloned() else {
-        return Err(Error::Internal(
-            "the case has no parachute table".to_string(),
-        ));
-    };
-    let folder = path.parent().unwrap_or(Path::new("."));
-    if let Some(Value::Table(aero)) = parachute.get_mut("aero") {
-        if let Some(Value::String(table)) = aero.get("table").cloned() {
-            aero.insert(
-                "table".into(),
-                Value::String(relative(Path::new(&table), folder).display().to_string()),
-            );
-        }
-    }
-    let mut assumptions = match parachute.remove("assumption") {
-        Some(Value::Array(a)) => a,
-        _ => Vec::new(),
-    };
-    let targets: Vec<String> = cal
-        .targets
-        .iter()
-        .map(|t| match &t.kind {
-            TargetKind::Scalar(..) => {
-                format!(
-                    "{} {}",
-                    t.columns().join(", "),
-                    t.goal.describe(t.tolerance)
-                )
-            }
-            _ => format!("{} profile +- {}", t.metric_name(), t.tolerance),
-        })
-        .collect();
-    for (p, v) in cal.parameters.iter().zip(&best.params) {
-        if let Some(key) = p.path.strip_prefix("parachute.") {
-            let mut entry = toml::Table::new();
-            entry.insert("key".into(), Value::String(key.into()));
-            entry.insert("tag".into(), Value::String("fit".into()));
-            entry.insert(
-                "source".into(),
-                Value::String(format!("fit {} ({})", cal.section.name, cal.file.display())),
-            );
-            entry.insert(
-                "note".into(),
-                Value::String(format!("calibrated to {v:.6} for {}", targets.join("; "))),
-            );
-            assumptions.push(Value::Table(entry));
-        }
-    }
-    parachute.insert("assumption".into(), Value::Array(assumptions));
-    let not_parachute: Vec<String> = cal
-        .parameters
-        .iter()
-        .zip(&best.params)
-        .filter(|(p, _)| !p.path.starts_with("parachute."))
-        .map(|(p, v)| {
-            format!(
-                "#   {} = {v}  (not a parachute key: set it in the study's case)",
-                p.path
-            )
-        })
-        .collect();
-    let header = format!(
-        "# Calibrated parachute file written by `fit` (chutesweep {TOOL_VERSION}) on {}.\n\
-         # Calibration: {} ({}), solver {}, evaluation {} of {}; {}.\n\
-         # Fitted to: {}.\n\
-         # Fitted values: {}.\n{}{}\n",
-        humantime::format_rfc3339_seconds(SystemTime::now()),
-        cal.section.name,
-        cal.file.display(),
-        cal.section.solver.name(),
-        best.evaluation + 1,
-        evaluations,
-        termination.reason,
-        targets.join("; "),
-        cal.parameters
-            .iter()
-            .zip(&best.params)
-            .map(|(p, v)| format!("{} = {v:.6}", p.path))
-            .collect::<Vec<_>>()
-            .join(", "),
-        not_parachute.join("\n"),
-        if not_parachute.is_empty() { "" } else { "\n" },
-    );
-    let body = toml::to_string(&Value::Table(parachute))
-        .map_err(|e| Error::Internal(format!("internal error: cannot write best.toml: {e}")))?;
-    // The file must load as a parachute: check before it lands.
-    let parsed: Result<sim_core::parachute::ParachuteConfig, _> = toml::from_str(&body);
-    if let Err(e) = parsed {
-        return Err(Error::Internal(format!(
-            "internal error: best.toml would not load as a parachute file: {e}"
-        )));
-    }
-    sweep::output::write_bytes_atomic(path, (header + &body).as_bytes())?;
-    Ok(())
 }

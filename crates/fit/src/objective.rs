@@ -1,13 +1,15 @@
 //! The objective: coefficients in, weighted residuals and cost out, every evaluation
-//! logged. One evaluation runs every scenario of the calibration (in parallel) and averages
+//! logged. One evaluation runs every scenario of the calibration (in parallel) and combines
 //! each target's metric over them.
 //!
 //! Residual of a target value: r = weight (achieved - value) / tolerance, so "every target
 //! within its tolerance" is |r| <= weight for all r, and the cost is sum(r^2). A failed run
 //! (diverged, coning undefined, ...) gets the penalty cost [`FAILED_COST`] and its reason
-//! in the log; the optimiser moves on.
+//! in the log; the optimiser moves on. Candidate observations (`[[candidate]]`) are measured
+//! in every evaluation too, outside the cost, so the posterior's suggestions learn from every
+//! real run.
 
-use crate::config::{Calibration, Statistic, Target, TargetKind};
+use crate::config::{Calibration, ResidualRule, Statistic, TargetKind};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use sim_core::analysis::{campaign, Reduction};
@@ -22,6 +24,7 @@ use sweep::metrics::Metric;
 use sweep::paths;
 use sweep::study::apply::leaf_value;
 use sweep::study::ParamValue;
+use toml::Value;
 
 /// One scenario run at one point: what the targets need of it.
 #[derive(Debug, Default)]
@@ -34,6 +37,29 @@ struct ScenarioRun {
     result: Option<RunResult>,
     /// Why it failed.
     error: Option<String>,
+}
+
+/// What is measured over the scenario runs: a target's values or a candidate observation.
+#[derive(Debug, Clone, Copy)]
+enum Measure<'m> {
+    /// A metric combined over scenarios by a statistic.
+    Scalar(Metric, Statistic),
+    /// C_D,eff at the altitudes (ft), averaged over scenarios.
+    CdEff(&'m [[f64; 2]]),
+    /// C_D,eff over its value at 150,000 ft, averaged over scenarios.
+    CdEffRatio(&'m [[f64; 2]]),
+}
+
+impl<'m> Measure<'m> {
+    fn of(kind: &'m TargetKind) -> Measure<'m> {
+        match kind {
+            TargetKind::Scalar {
+                metric, statistic, ..
+            } => Measure::Scalar(*metric, *statistic),
+            TargetKind::CdEff(points) => Measure::CdEff(points),
+            TargetKind::CdEffRatio(points) => Measure::CdEffRatio(points),
+        }
+    }
 }
 
 /// Cost given to an evaluation whose runs failed.
@@ -52,6 +78,9 @@ pub struct Evaluation {
     pub params: Vec<f64>,
     /// Achieved values, one per residual column; None where undefined.
     pub achieved: Vec<Option<f64>>,
+    /// The candidate observations' values (outside the cost), one per candidate.
+    #[serde(default)]
+    pub observed: Vec<Option<f64>>,
     /// Weighted, tolerance-normalised residuals.
     pub residuals: Vec<f64>,
     /// Sum of squared residuals (or the failure penalty).
@@ -60,6 +89,63 @@ pub struct Evaluation {
     pub error: Option<String>,
     /// Whether every target is within its tolerance.
     pub within_tolerance: bool,
+}
+
+impl Evaluation {
+    /// An evaluation of `achieved` values under `rules` (one per column): residuals, cost
+    /// and whether every goal is met; `error` (a failed run, an undefined value) makes it a
+    /// failed evaluation with the penalty cost.
+    pub fn scored(
+        params: Vec<f64>,
+        achieved: Vec<Option<f64>>,
+        observed: Vec<Option<f64>>,
+        rules: &[ResidualRule],
+        mut error: Option<String>,
+        columns: &[String],
+    ) -> Evaluation {
+        if error.is_none() {
+            if let Some(j) = achieved.iter().position(Option::is_none) {
+                error = Some(format!(
+                    "{} is undefined in a scenario (e.g. no coning to time)",
+                    columns.get(j).map_or("a target", String::as_str)
+                ));
+            }
+        }
+        let ok = error.is_none();
+        let residuals: Vec<f64> = achieved
+            .iter()
+            .zip(rules)
+            .map(|(a, rule)| match a {
+                Some(a) if ok => rule.residual(*a),
+                _ => FAILED_RESIDUAL,
+            })
+            .collect();
+        let within_tolerance = ok
+            && achieved
+                .iter()
+                .zip(rules)
+                .all(|(a, rule)| a.is_some_and(|a| rule.met(a)));
+        let cost = if ok {
+            residuals.iter().map(|r| r * r).sum()
+        } else {
+            FAILED_COST
+        };
+        Evaluation {
+            evaluation: 0,
+            params,
+            achieved,
+            observed,
+            residuals,
+            cost,
+            error,
+            within_tolerance,
+        }
+    }
+
+    /// Whether every scenario ran and every target value is defined.
+    pub fn is_ok(&self) -> bool {
+        self.error.is_none()
+    }
 }
 
 /// Why the optimiser was stopped from inside the objective.
@@ -79,6 +165,20 @@ struct Log {
     by_params: HashMap<Vec<u64>, usize>,
     met: Option<usize>,
     journal: Option<std::fs::File>,
+    /// Evaluations allowed in all.
+    budget: usize,
+    /// Whether an evaluation that meets every target stops the search.
+    stop_when_met: bool,
+}
+
+/// What replaying a journal found.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Replay {
+    /// Evaluations replayed.
+    pub replayed: usize,
+    /// Lines that could not be replayed (1-based), each dropped: cut short by a kill,
+    /// damaged, or after such a line.
+    pub dropped_lines: Vec<usize>,
 }
 
 /// The parameter space a solver searches: bounds and the starting point (original units).
@@ -92,6 +192,29 @@ pub struct Space {
     pub initial: Vec<f64>,
 }
 
+impl Space {
+    /// Unit-hypercube coordinates of `x` (the surrogates' inputs).
+    pub fn to_unit(&self, x: &[f64]) -> Vec<f64> {
+        x.iter()
+            .zip(self.low.iter().zip(&self.high))
+            .map(|(x, (lo, hi))| (x - lo) / (hi - lo))
+            .collect()
+    }
+
+    /// The point at unit-hypercube coordinates `u` (clamped into the box).
+    pub fn from_unit(&self, u: &[f64]) -> Vec<f64> {
+        u.iter()
+            .zip(self.low.iter().zip(&self.high))
+            .map(|(u, (lo, hi))| lo + (hi - lo) * u.clamp(0.0, 1.0))
+            .collect()
+    }
+
+    /// Number of parameters.
+    pub fn dim(&self) -> usize {
+        self.low.len()
+    }
+}
+
 /// What the solvers minimise, behind one small trait (as argmin's own tests put known
 /// problems behind `CostFunction`): the calibration's targets in `fit`, functions with a
 /// known minimum in the solvers' tests.
@@ -100,6 +223,12 @@ pub trait Scoring: Send + Sync {
     fn score(&self, x: &[f64]) -> Evaluation;
     /// Names of the achieved-value columns, one per residual.
     fn column_names(&self) -> Vec<String>;
+    /// How each column's achieved value becomes its residual (the surrogates' cost).
+    fn rules(&self) -> Vec<ResidualRule>;
+    /// Names of the candidate observations' columns.
+    fn observation_names(&self) -> Vec<String> {
+        Vec::new()
+    }
     /// Bounds and start.
     fn space(&self) -> Space;
     /// Budget of evaluations.
@@ -108,7 +237,7 @@ pub trait Scoring: Send + Sync {
 
 /// A calibration's targets, scored by running its scenarios.
 pub struct CalibrationScoring<'a> {
-    /// The calibration.
+    /// The calibration (its twin's targets already simulated).
     pub calibration: &'a Calibration,
 }
 
@@ -119,6 +248,7 @@ pub struct Objective<'a> {
     scoring: Box<dyn Scoring + 'a>,
     log: Mutex<Log>,
     progress: indicatif::ProgressBar,
+    replay: Replay,
 }
 
 fn key(x: &[f64]) -> Vec<u64> {
@@ -126,12 +256,18 @@ fn key(x: &[f64]) -> Vec<u64> {
 }
 
 impl<'a> Objective<'a> {
-    /// The objective of `calibration`; see [`Objective::of`].
+    /// The objective of `calibration`; see [`Objective::of`]. Its targets must all have
+    /// their goals (a twin's are simulated first).
     pub fn new(
         calibration: &'a Calibration,
         journal: Option<PathBuf>,
         progress: indicatif::ProgressBar,
     ) -> Result<Self> {
+        if !calibration.goals_known() {
+            return Err(Error::Internal(
+                "a twin experiment's targets were not simulated before the calibration".into(),
+            ));
+        }
         Objective::of(
             Box::new(CalibrationScoring { calibration }),
             journal,
@@ -140,24 +276,37 @@ impl<'a> Objective<'a> {
     }
 
     /// An objective with an empty log; `journal` (if given) receives every new evaluation as
-    /// a JSON line, and earlier lines in it are replayed as a cache (for --resume).
+    /// a JSON line, and earlier lines in it are replayed as a cache (for --resume): the
+    /// lines up to the first that cannot be read (see [`Objective::replay`]).
     pub fn of(
         scoring: Box<dyn Scoring + 'a>,
         journal: Option<PathBuf>,
         progress: indicatif::ProgressBar,
     ) -> Result<Self> {
-        let mut log = Log::default();
+        let mut log = Log {
+            budget: scoring.max_evaluations(),
+            stop_when_met: true,
+            ..Log::default()
+        };
+        let mut replay = Replay::default();
         if let Some(path) = journal {
             if let Ok(text) = std::fs::read_to_string(&path) {
-                // A line cut short by a kill is simply not replayed.
-                for line in text.lines() {
-                    if let Ok(e) = serde_json::from_str::<Evaluation>(line) {
-                        if e.evaluation == log.evaluations.len() {
+                for (i, line) in text.lines().enumerate() {
+                    let parsed = serde_json::from_str::<Evaluation>(line).ok();
+                    match parsed {
+                        Some(e) if e.evaluation == log.evaluations.len() => {
                             log.by_params.insert(key(&e.params), log.evaluations.len());
+                            if e.within_tolerance && log.met.is_none() {
+                                log.met = Some(e.evaluation);
+                            }
                             log.evaluations.push(e);
                         }
+                        // A damaged line, or one after a gap: dropped (they are computed
+                        // again, the same way, when the solver asks for them).
+                        _ => replay.dropped_lines.push(i + 1),
                     }
                 }
+                replay.replayed = log.evaluations.len();
                 // Rewrite the journal with only the good lines (atomically: a kill now
                 // leaves the old journal or the new one), so appends stay parseable.
                 let mut clean = String::new();
@@ -182,7 +331,13 @@ impl<'a> Objective<'a> {
             scoring,
             log: Mutex::new(log),
             progress,
+            replay,
         })
+    }
+
+    /// What replaying the journal found (nothing without one).
+    pub fn replay(&self) -> &Replay {
+        &self.replay
     }
 
     /// The evaluation at `x`, computed (pure; not logged).
@@ -195,15 +350,44 @@ impl<'a> Objective<'a> {
         self.scoring.column_names()
     }
 
+    /// How each column's value becomes its residual.
+    pub fn rules(&self) -> Vec<ResidualRule> {
+        self.scoring.rules()
+    }
+
+    /// Names of the candidate observations' columns.
+    pub fn observation_names(&self) -> Vec<String> {
+        self.scoring.observation_names()
+    }
+
     /// Bounds and start of the search.
     pub fn space(&self) -> Space {
         self.scoring.space()
     }
 
-    /// Budget of evaluations.
+    /// Budget of evaluations in effect.
     pub fn max_evaluations(&self) -> usize {
-        self.scoring.max_evaluations()
+        self.log.lock().expect("log lock").budget
     }
+
+    /// Allows `extra` evaluations more, which do not stop when every target is met (the
+    /// posterior's refinement and check: real runs chosen by the sampler, not a search).
+    pub fn open_for_sampling(&self, extra: usize) {
+        let mut log = self.log.lock().expect("log lock");
+        log.budget = log.evaluations.len().max(log.budget) + extra;
+        log.stop_when_met = false;
+    }
+
+    /// Number of evaluations so far.
+    pub fn len(&self) -> usize {
+        self.log.lock().expect("log lock").evaluations.len()
+    }
+
+    /// Whether no evaluation was made.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
     /// The cached evaluation at `x`, if any.
     fn cached(&self, x: &[f64]) -> Option<Evaluation> {
         let log = self.log.lock().expect("log lock");
@@ -247,16 +431,16 @@ impl<'a> Objective<'a> {
 
     /// Evaluations left in the budget.
     fn remaining(&self) -> usize {
-        let done = self.log.lock().expect("log lock").evaluations.len();
-        self.scoring.max_evaluations().saturating_sub(done)
+        let log = self.log.lock().expect("log lock");
+        log.budget.saturating_sub(log.evaluations.len())
     }
 
     fn check_stop(&self, new: usize) -> Result<(), Stop> {
         let log = self.log.lock().expect("log lock");
-        if log.met.is_some() {
+        if log.stop_when_met && log.met.is_some() {
             return Err(Stop::TargetsMet);
         }
-        if log.evaluations.len() + new > self.scoring.max_evaluations() {
+        if log.evaluations.len() + new > log.budget {
             return Err(Stop::Budget);
         }
         Ok(())
@@ -312,14 +496,16 @@ impl<'a> Objective<'a> {
         self.log.lock().expect("log lock").evaluations.clone()
     }
 
-    /// The best evaluation: the first that met every target, else the lowest cost.
-    pub fn best(&self) -> Option<Evaluation> {
+    /// The best of the first `limit` evaluations: the first that met every target, else the
+    /// lowest cost (`None` if there were none).
+    pub fn best_of_first(&self, limit: usize) -> Option<Evaluation> {
         let log = self.log.lock().expect("log lock");
-        if let Some(i) = log.met {
+        if let Some(i) = log.met.filter(|i| *i < limit) {
             return Some(log.evaluations[i].clone());
         }
         log.evaluations
             .iter()
+            .take(limit)
             .min_by(|a, b| {
                 a.cost
                     .total_cmp(&b.cost)
@@ -327,72 +513,67 @@ impl<'a> Objective<'a> {
             })
             .cloned()
     }
+
+    /// The best evaluation: the first that met every target, else the lowest cost.
+    pub fn best(&self) -> Option<Evaluation> {
+        self.best_of_first(usize::MAX)
+    }
 }
 
 impl CalibrationScoring<'_> {
-    /// Runs every scenario at `x` (original units), in parallel, and scores the targets;
-    /// pure. Scenario values are combined by each target's statistic with the campaign
-    /// statistics `sweep report` uses (`sim_core::analysis::campaign`).
-    fn evaluate(&self, x: &[f64]) -> Evaluation {
+    /// The achieved values of the targets and candidates at `x`, with the first failure;
+    /// the scenarios run in parallel. Pure.
+    pub fn measure(&self, x: &[f64]) -> (Vec<Option<f64>>, Vec<Option<f64>>, Option<String>) {
         let cal = self.calibration;
         let runs: Vec<ScenarioRun> = (0..cal.scenarios.len())
             .into_par_iter()
-            .map(|i| self.run_scenario(x, i))
+            .map(|i| self.run_scenario(x, &cal.scenario_cases[i], &cal.metrics))
             .collect();
-        let mut error = runs
+        let error = runs
             .iter()
             .enumerate()
             .find_map(|(i, r)| r.error.as_ref().map(|e| format!("scenario {i}: {e}")));
-        let mut achieved = Vec::with_capacity(cal.residual_count());
-        for t in &cal.targets {
-            for (column, value) in t.columns().into_iter().zip(self.combine(t, &runs)) {
-                if value.is_none() && error.is_none() {
-                    error = Some(format!(
-                        "{column} is undefined in a scenario (e.g. no coning to time)"
-                    ));
+        let achieved: Vec<Option<f64>> = cal
+            .targets
+            .iter()
+            .flat_map(|t| self.combine(Measure::of(&t.kind), &runs))
+            .collect();
+        let observed: Vec<Option<f64>> = cal
+            .candidates
+            .par_iter()
+            .map(|c| match &c.own_case {
+                None => self.combine(Measure::Scalar(c.metric, c.statistic), &runs)[0],
+                Some(case) => {
+                    let run = self.run_scenario(x, case, std::slice::from_ref(&c.metric));
+                    run.metrics.first().copied().flatten()
                 }
-                achieved.push(value);
-            }
-        }
-        let mut residuals = Vec::with_capacity(achieved.len());
-        let mut within = error.is_none();
-        let mut j = 0;
-        for t in &cal.targets {
-            for goal in t.goals() {
-                let r = match achieved[j] {
-                    Some(a) if error.is_none() => {
-                        within &= goal.met(a, t.tolerance);
-                        t.weight * goal.residual(a, t.tolerance)
-                    }
-                    _ => FAILED_RESIDUAL,
-                };
-                residuals.push(r);
-                j += 1;
-            }
-        }
-        let cost = if error.is_none() {
-            residuals.iter().map(|r| r * r).sum()
-        } else {
-            FAILED_COST
-        };
-        Evaluation {
-            evaluation: 0,
-            params: x.to_vec(),
-            achieved,
-            residuals,
-            cost,
-            error,
-            within_tolerance: within,
-        }
+            })
+            .collect();
+        (achieved, observed, error)
     }
 
-    /// A target's achieved values (one per residual) over the scenario runs; `None` where a
+    /// Runs every scenario at `x` (original units) and scores the targets; pure. Scenario
+    /// values are combined by each target's statistic with the campaign statistics `sweep
+    /// report` uses (`sim_core::analysis::campaign`).
+    fn evaluate(&self, x: &[f64]) -> Evaluation {
+        let (achieved, observed, error) = self.measure(x);
+        Evaluation::scored(
+            x.to_vec(),
+            achieved,
+            observed,
+            &self.rules(),
+            error,
+            &self.calibration.target_columns(),
+        )
+    }
+
+    /// A measure's values (one per residual) over the scenario runs; `None` where a
     /// scenario failed or the value is undefined in one.
-    fn combine(&self, target: &Target, runs: &[ScenarioRun]) -> Vec<Option<f64>> {
+    fn combine(&self, measure: Measure, runs: &[ScenarioRun]) -> Vec<Option<f64>> {
         let cal = self.calibration;
         let every = |values: Vec<Option<f64>>| -> Option<Vec<f64>> { values.into_iter().collect() };
-        match &target.kind {
-            TargetKind::Scalar(metric, Statistic::Pooled) => {
+        match measure {
+            Measure::Scalar(metric, Statistic::Pooled) => {
                 let Some(reductions) = runs
                     .iter()
                     .map(|r| r.reduction.as_ref())
@@ -406,11 +587,11 @@ impl CalibrationScoring<'_> {
                     _ => c.standard_error_ft,
                 })]
             }
-            TargetKind::Scalar(metric, statistic) => {
+            Measure::Scalar(metric, statistic) => {
                 let i = cal
                     .metrics
                     .iter()
-                    .position(|m| m == metric)
+                    .position(|m| *m == metric)
                     .expect("metric listed");
                 let Some(values) = every(
                     runs.iter()
@@ -427,8 +608,8 @@ impl CalibrationScoring<'_> {
                     Statistic::Pooled => unreachable!("handled above"),
                 }]
             }
-            TargetKind::CdEff(points) | TargetKind::CdEffRatio(points) => {
-                let ratio = matches!(target.kind, TargetKind::CdEffRatio(_));
+            Measure::CdEff(points) | Measure::CdEffRatio(points) => {
+                let ratio = matches!(measure, Measure::CdEffRatio(_));
                 let mut altitudes: Vec<f64> = points.iter().map(|p| p[0]).collect();
                 if ratio {
                     altitudes.push(CD_REFERENCE_FT);
@@ -459,11 +640,11 @@ impl CalibrationScoring<'_> {
         }
     }
 
-    /// Scenario `i` at coefficients `x`, through the one path of `sweep::case_run`: a panic
-    /// or failure is a failed scenario with its reason.
-    fn run_scenario(&self, x: &[f64], i: usize) -> ScenarioRun {
+    /// One case (a scenario's, or a candidate's own) at coefficients `x`, through the one
+    /// path of `sweep::case_run`: a panic or failure is a failed run with its reason.
+    fn run_scenario(&self, x: &[f64], case: &Value, metrics: &[Metric]) -> ScenarioRun {
         let cal = self.calibration;
-        let mut case = cal.scenario_cases[i].clone();
+        let mut case = case.clone();
         for (p, v) in cal.parameters.iter().zip(x) {
             match leaf_value(&p.path, &ParamValue::Number(*v), false) {
                 Ok(value) => {
@@ -477,13 +658,7 @@ impl CalibrationScoring<'_> {
                 }
             }
         }
-        let outcome = case_run::run_case(
-            case,
-            &cal.dir,
-            &cal.files,
-            &cal.metrics,
-            cal.section.window_ft,
-        );
+        let outcome = case_run::run_case(case, &cal.dir, &cal.files, metrics, cal.section.window_ft);
         ScenarioRun {
             metrics: outcome.metrics,
             reduction: outcome.reduction,
@@ -501,10 +676,23 @@ impl Scoring for CalibrationScoring<'_> {
     }
 
     fn column_names(&self) -> Vec<String> {
+        self.calibration.target_columns()
+    }
+
+    fn rules(&self) -> Vec<ResidualRule> {
         self.calibration
             .targets
             .iter()
-            .flat_map(|t| t.columns())
+            .flat_map(|t| t.rules())
+            .map(|r| r.expect("Objective::new checks every goal is known"))
+            .collect()
+    }
+
+    fn observation_names(&self) -> Vec<String> {
+        self.calibration
+            .candidates
+            .iter()
+            .map(|c| c.name.clone())
             .collect()
     }
 

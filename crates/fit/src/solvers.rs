@@ -1,5 +1,7 @@
-//! The optimisers, all argmin's, driven through one `Executor` chain each, with an observer
-//! for progress and a checkpoint so an interrupted calibration continues where it stopped.
+//! The optimisers: argmin's, driven through one `Executor` chain each with an observer for
+//! progress, and the surrogate solver of [`crate::search`]. An interrupted calibration is
+//! continued by running its solver again from the start against the journal of evaluations
+//! (`crate::calibrate`): every solver here is deterministic, so it retraces its path.
 //!
 //! Bounds: Nelder-Mead and Gauss-Newton work on unbounded internal coordinates z with
 //! x = low + (high - low) (1 + sin z) / 2 (the transform of MINUIT, James & Roos 1975), so
@@ -7,7 +9,6 @@
 
 use crate::config::SolverKind;
 use crate::objective::{Objective, Stop, FAILED_COST};
-use argmin::core::checkpointing::{Checkpoint, CheckpointingFrequency};
 use argmin::core::observers::{Observe, ObserverMode};
 use argmin::core::{CostFunction, Error, Executor, Jacobian, Operator, State, KV};
 use argmin::solver::gaussnewton::GaussNewton;
@@ -17,9 +18,6 @@ use nalgebra::{DMatrix, DVector};
 use rand_xoshiro::rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use rayon::prelude::*;
-use serde::de::DeserializeOwned;
-use serde::Serialize;
-use std::path::PathBuf;
 
 /// How the optimiser ended.
 #[derive(Debug, Clone, PartialEq)]
@@ -162,38 +160,6 @@ impl<I: State<Float = f64>> Observe<I> for IterationLog {
     }
 }
 
-/// An argmin checkpoint in a bincode file, written atomically after every iteration.
-struct FileCheckpoint {
-    path: PathBuf,
-}
-
-impl<S: Serialize + DeserializeOwned, I: Serialize + DeserializeOwned> Checkpoint<S, I>
-    for FileCheckpoint
-{
-    fn save(&self, solver: &S, state: &I) -> Result<(), Error> {
-        let bytes = bincode::serialize(&(solver, state)).map_err(|e| {
-            sweep::error::Error::Internal(format!("cannot encode the solver's checkpoint: {e}"))
-        })?;
-        sweep::output::write_bytes_atomic(&self.path, &bytes)?;
-        Ok(())
-    }
-    fn load(&self) -> Result<Option<(S, I)>, Error> {
-        match std::fs::read(&self.path) {
-            Ok(bytes) => Ok(Some(bincode::deserialize(&bytes).map_err(|e| {
-                sweep::error::Error::table(
-                    &self.path,
-                    format!("not a checkpoint of this calibration: {e}"),
-                )
-            })?)),
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
-            Err(e) => Err(sweep::error::Error::io("read", &self.path, e).into()),
-        }
-    }
-    fn frequency(&self) -> CheckpointingFrequency {
-        CheckpointingFrequency::Always
-    }
-}
-
 /// The termination of one of our own stops.
 fn stopped(stop: Stop) -> Termination {
     match stop {
@@ -224,15 +190,33 @@ fn termination<T, S: State>(
     }
 }
 
+/// What a solver needs besides the objective.
+#[derive(Debug, Clone)]
+pub struct SolverOptions {
+    /// Which solver.
+    pub kind: SolverKind,
+    /// Seed (particle swarm, surrogate designs).
+    pub seed: u64,
+    /// Swarm size (particle swarm).
+    pub particles: Option<usize>,
+    /// The surrogate solver's settings.
+    pub search: Option<crate::search::SearchSettings>,
+}
+
 /// Runs the chosen solver until the targets are met, the budget is spent or it converges.
 pub fn run(
-    kind: SolverKind,
+    options: &SolverOptions,
     objective: &Objective,
-    checkpoint: PathBuf,
-    seed: u64,
-    particles: Option<usize>,
     bar: indicatif::ProgressBar,
 ) -> sweep::error::Result<Termination> {
+    let (kind, seed, particles) = (options.kind, options.seed, options.particles);
+    if kind == SolverKind::Surrogate {
+        let settings = options.search.clone().unwrap_or_else(|| {
+            let space = objective.space();
+            crate::search::SearchSettings::defaults(space.dim(), objective.max_evaluations(), 1, seed)
+        });
+        return crate::search::run(objective, &settings);
+    }
     // argmin speaks its own error type; ours are translated once, at the end.
     let outcome = (|| -> Result<Termination, Error> {
         let space = objective.space();
@@ -270,7 +254,6 @@ pub fn run(
                     Executor::new(problem, solver)
                         .configure(|s| s.max_iters(iterations))
                         .add_observer(IterationLog { bar: bar.clone() }, ObserverMode::Always)
-                        .checkpointing(FileCheckpoint { path: checkpoint })
                         .run(),
                 )?
             }
@@ -282,10 +265,10 @@ pub fn run(
                     Executor::new(Direct { objective }, solver)
                         .configure(|s| s.max_iters(iterations))
                         .add_observer(IterationLog { bar: bar.clone() }, ObserverMode::Always)
-                        .checkpointing(FileCheckpoint { path: checkpoint })
                         .run(),
                 )?
             }
+            SolverKind::Surrogate => unreachable!("run by crate::search above"),
             SolverKind::GaussNewton => {
                 let z0 = DVector::from_vec(bounds.to_z(&x0));
                 let solver: GaussNewton<f64> = GaussNewton::new().with_tolerance(1e-12)?;
@@ -297,7 +280,6 @@ pub fn run(
                     Executor::new(problem, solver)
                         .configure(|s| s.param(z0).max_iters(iterations))
                         .add_observer(IterationLog { bar: bar.clone() }, ObserverMode::Always)
-                        .checkpointing(FileCheckpoint { path: checkpoint })
                         .run(),
                 )?
             }
@@ -311,8 +293,8 @@ pub fn run(
 }
 
 /// Our error from argmin's (argmin's `Error` is an `anyhow::Error`: this is the one place
-/// where fit meets it). An error of ours that went through argmin (a checkpoint that could
-/// not be written) comes back as itself, with its exit code; anything else argmin raised
+/// where fit meets it). An error of ours that went through argmin (a journal or file that
+/// could not be written) comes back as itself, with its exit code; anything else argmin raised
 /// is a fault beneath us.
 fn from_argmin(e: Error) -> sweep::error::Error {
     match e.downcast::<sweep::error::Error>() {
@@ -376,21 +358,23 @@ pub fn confidence(objective: &Objective, x: &[f64]) -> Result<Vec<Option<(f64, f
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::config::{Goal, ResidualRule};
     use crate::objective::{Evaluation, Objective, Scoring, Space};
 
     #[test]
     fn our_errors_come_back_through_argmin_as_themselves() {
-        // A checkpoint that cannot be written fails inside argmin's executor; the user must
-        // still see the path and the system's reason, and exit 3, not a generic failure.
+        // An error of ours raised inside argmin's executor (a file that cannot be written):
+        // the user must still see the path and the system's reason, and exit 3, not a
+        // generic failure.
         let ours = sweep::error::Error::io(
             "write",
-            std::path::Path::new("out/.fit/checkpoint.bin"),
+            std::path::Path::new("out/.fit/evaluations.jsonl"),
             std::io::Error::from(std::io::ErrorKind::StorageFull),
         );
         match from_argmin(Error::from(ours)) {
             sweep::error::Error::Io { action, path, .. } => {
                 assert_eq!(action, "write");
-                assert_eq!(path, std::path::Path::new("out/.fit/checkpoint.bin"));
+                assert_eq!(path, std::path::Path::new("out/.fit/evaluations.jsonl"));
             }
             other => panic!("came back as {other:?}"),
         }
@@ -422,6 +406,7 @@ mod tests {
                 evaluation: 0,
                 params: x.to_vec(),
                 achieved: residuals.iter().map(|r| Some(*r)).collect(),
+                observed: Vec::new(),
                 residuals,
                 cost,
                 error: None,
@@ -432,6 +417,16 @@ mod tests {
             (0..(self.residuals)(&self.space.initial).len())
                 .map(|i| format!("r{i}"))
                 .collect()
+        }
+        fn rules(&self) -> Vec<ResidualRule> {
+            vec![
+                ResidualRule {
+                    goal: Goal::Value(0.0),
+                    tolerance: 1.0,
+                    weight: 1.0,
+                };
+                (self.residuals)(&self.space.initial).len()
+            ]
         }
         fn space(&self) -> Space {
             self.space.clone()
@@ -452,18 +447,15 @@ mod tests {
     }
 
     fn solve(kind: SolverKind, problem: Known) -> (Termination, Evaluation) {
-        let dir = tempfile::tempdir().unwrap();
         let objective =
             Objective::of(Box::new(problem), None, indicatif::ProgressBar::hidden()).unwrap();
-        let outcome = run(
+        let options = SolverOptions {
             kind,
-            &objective,
-            dir.path().join("checkpoint.bin"),
-            3,
-            None,
-            indicatif::ProgressBar::hidden(),
-        )
-        .unwrap();
+            seed: 3,
+            particles: None,
+            search: None,
+        };
+        let outcome = run(&options, &objective, indicatif::ProgressBar::hidden()).unwrap();
         (outcome, objective.best().unwrap())
     }
 

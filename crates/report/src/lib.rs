@@ -23,6 +23,7 @@ pub mod load;
 pub mod markdown;
 pub mod metrics_figures;
 pub mod plot;
+pub mod posterior_figures;
 pub mod tables;
 
 use campaign_figures::Entry;

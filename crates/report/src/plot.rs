@@ -162,6 +162,8 @@ pub struct Panel {
     pub series: Vec<Series>,
     /// Legend position.
     pub legend: Legend,
+    /// Nothing drawn: an empty cell of the grid (a corner plot's upper triangle).
+    pub blank: bool,
 }
 
 /// A figure: panels on a grid under one title.
@@ -311,7 +313,9 @@ fn draw_figure<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, fig: &Figure) -
         .map_err(e)?;
     let areas = area.split_evenly(fig.grid);
     for (panel, sub) in fig.panels.iter().zip(areas.iter()) {
-        draw_panel(sub, panel)?;
+        if !panel.blank {
+            draw_panel(sub, panel)?;
+        }
     }
     root.present().map_err(e)?;
     Ok(())

@@ -7,7 +7,7 @@
 //! [`KrigingConfig`] says how to fit, [`KrigingConfig::fit`] returns a [`Kriging`], and only a
 //! fitted model predicts. [`Kriging::refit`] keeps the length scales and takes new data (one
 //! factorisation, no likelihood search), which is what a sequential design needs between
-//! searches.
+//! searches; [`Kriging::cross_validate`] measures the model on points it was not fitted on.
 //!
 //! Determinism: egobox starts its likelihood search from the given length scales plus, when
 //! `restarts >= 2`, a Latin hypercube of starts drawn from a fixed seed; with exactly one
@@ -52,10 +52,18 @@ impl Default for KrigingConfig {
 /// A fitted Kriging model of one output.
 #[derive(Debug, Clone)]
 pub struct Kriging {
-    gp: Gp,
+    fit: Fitted,
     config: KrigingConfig,
     dim: usize,
     points: usize,
+}
+
+/// What was fitted: a Gaussian process, or, when every value was the same, that value (a
+/// process of zero variance, which egobox's standardisation cannot take).
+#[derive(Debug, Clone)]
+enum Fitted {
+    Process(Box<Gp>),
+    Constant(f64),
 }
 
 fn matrix(x: &[Vec<f64>], dim: usize) -> Result<Array2<f64>, SurrogateError> {
@@ -123,6 +131,18 @@ impl KrigingConfig {
         self.fit_with(x, y, dim, tuning)
     }
 
+    /// Fits a model with the given length scales kept (one factorisation, no search).
+    pub fn fit_fixed(&self, x: &[Vec<f64>], y: &[f64], theta: &[f64]) -> Result<Kriging, SurrogateError> {
+        let dim = check_data(x, y)?;
+        if theta.len() != dim {
+            return Err(SurrogateError::Shape(format!(
+                "{} length scales for {dim} inputs",
+                theta.len()
+            )));
+        }
+        self.fit_with(x, y, dim, ThetaTuning::Fixed(Array1::from_vec(theta.to_vec())))
+    }
+
     fn fit_with(
         &self,
         x: &[Vec<f64>],
@@ -130,6 +150,14 @@ impl KrigingConfig {
         dim: usize,
         tuning: ThetaTuning<f64>,
     ) -> Result<Kriging, SurrogateError> {
+        if y.iter().all(|v| *v == y[0]) {
+            return Ok(Kriging {
+                fit: Fitted::Constant(y[0]),
+                config: self.clone(),
+                dim,
+                points: x.len(),
+            });
+        }
         // One restart would be drawn from entropy (module comment): never ask for it.
         let restarts = if self.restarts == 1 { 2 } else { self.restarts };
         let data = Dataset::new(matrix(x, dim)?, Array1::from_vec(y.to_vec()));
@@ -140,7 +168,7 @@ impl KrigingConfig {
             .fit(&data)
             .map_err(|e| SurrogateError::Fit(e.to_string()))?;
         Ok(Kriging {
-            gp,
+            fit: Fitted::Process(Box::new(gp)),
             config: self.clone(),
             dim,
             points: x.len(),
@@ -159,9 +187,12 @@ impl Kriging {
         self.points
     }
 
-    /// The fitted correlation parameters, one per input.
-    pub fn theta(&self) -> Vec<f64> {
-        self.gp.theta().to_vec()
+    /// The fitted correlation parameters, one per input (none for constant data).
+    pub fn theta(&self) -> Option<Vec<f64>> {
+        match &self.fit {
+            Fitted::Process(gp) => Some(gp.theta().to_vec()),
+            Fitted::Constant(_) => None,
+        }
     }
 
     /// A model of new data with these length scales kept (no likelihood search).
@@ -173,8 +204,14 @@ impl Kriging {
                 self.dim
             )));
         }
-        let fixed = ThetaTuning::Fixed(self.gp.theta().clone());
-        self.config.fit_with(x, y, dim, fixed)
+        match &self.fit {
+            Fitted::Process(gp) => {
+                let fixed = ThetaTuning::Fixed(gp.theta().clone());
+                self.config.fit_with(x, y, dim, fixed)
+            }
+            // Constant data had no length scales: search them now.
+            Fitted::Constant(_) => self.config.fit(x, y, None),
+        }
     }
 
     /// The predictive mean and variance at each point.
@@ -183,8 +220,11 @@ impl Kriging {
             return Ok(Vec::new());
         }
         let m = matrix(x, self.dim)?;
-        let (mean, var) = self
-            .gp
+        let gp = match &self.fit {
+            Fitted::Process(gp) => gp,
+            Fitted::Constant(c) => return Ok(vec![(*c, 0.0); x.len()]),
+        };
+        let (mean, var) = gp
             .predict_valvar(&m)
             .map_err(|e| SurrogateError::Fit(e.to_string()))?;
         Ok(mean.iter().zip(var.iter()).map(|(&m, &v)| (m, v)).collect())
@@ -196,17 +236,21 @@ impl Kriging {
             return Ok(Vec::new());
         }
         let m = matrix(x, self.dim)?;
-        let mean = self
-            .gp
+        let gp = match &self.fit {
+            Fitted::Process(gp) => gp,
+            Fitted::Constant(c) => return Ok(vec![*c; x.len()]),
+        };
+        let mean = gp
             .predict(&m)
             .map_err(|e| SurrogateError::Fit(e.to_string()))?;
         Ok(mean.to_vec())
     }
 
-    /// Leave-one-out predictions of the data it was fitted on, with the length scales kept
-    /// (each point predicted by the model of the others), so the error is measured on runs
-    /// each prediction had not seen.
-    pub fn leave_one_out(&self, x: &[Vec<f64>], y: &[f64]) -> Result<Vec<f64>, SurrogateError> {
+    /// Cross-validated predictions of the data it was fitted on, with the length scales
+    /// kept: point i falls in fold i mod k (k = min(n, [`CROSS_VALIDATION_FOLDS`]), so up to
+    /// that many points this is leave-one-out) and is predicted by the model of the other
+    /// folds, so each prediction is of a run it had not seen.
+    pub fn cross_validate(&self, x: &[Vec<f64>], y: &[f64]) -> Result<Vec<f64>, SurrogateError> {
         check_data(x, y)?;
         if x.len() < 3 {
             return Err(SurrogateError::TooFewPoints {
@@ -214,21 +258,24 @@ impl Kriging {
                 need: 3,
             });
         }
-        (0..x.len())
-            .map(|i| {
-                let (xs, ys): (Vec<Vec<f64>>, Vec<f64>) = x
-                    .iter()
-                    .zip(y)
-                    .enumerate()
-                    .filter(|(j, _)| *j != i)
-                    .map(|(_, (p, v))| (p.clone(), *v))
-                    .unzip();
-                let model = self.refit(&xs, &ys)?;
-                Ok(model.predict_mean(std::slice::from_ref(&x[i]))?[0])
-            })
-            .collect()
+        let folds = x.len().min(CROSS_VALIDATION_FOLDS);
+        let mut predicted = vec![f64::NAN; x.len()];
+        for fold in 0..folds {
+            let (train, test): (Vec<usize>, Vec<usize>) = (0..x.len()).partition(|i| i % folds != fold);
+            let xs: Vec<Vec<f64>> = train.iter().map(|&i| x[i].clone()).collect();
+            let ys: Vec<f64> = train.iter().map(|&i| y[i]).collect();
+            let model = self.refit(&xs, &ys)?;
+            let probe: Vec<Vec<f64>> = test.iter().map(|&i| x[i].clone()).collect();
+            for (i, m) in test.iter().zip(model.predict_mean(&probe)?) {
+                predicted[*i] = m;
+            }
+        }
+        Ok(predicted)
     }
 }
+
+/// Most folds of [`Kriging::cross_validate`] (each a refit).
+pub const CROSS_VALIDATION_FOLDS: usize = 20;
 
 #[cfg(test)]
 mod tests {
@@ -278,7 +325,7 @@ mod tests {
     }
 
     #[test]
-    fn refit_keeps_the_length_scales_and_leave_one_out_measures_unseen_points() {
+    fn refit_keeps_the_length_scales_and_cross_validation_measures_unseen_points() {
         let x = lattice(25);
         let y: Vec<f64> = x.iter().map(|p| branin_like(p)).collect();
         let model = KrigingConfig::default().fit(&x, &y, None).unwrap();
@@ -288,7 +335,7 @@ mod tests {
         let m = again.predict_mean(&[vec![0.3, 0.4]]).unwrap()[0];
         let m0 = model.predict_mean(&[vec![0.3, 0.4]]).unwrap()[0];
         assert!((m - m0 - 1.0).abs() < 1e-9, "a constant shift moves the mean by it");
-        let loo = model.leave_one_out(&x, &y).unwrap();
+        let loo = model.cross_validate(&x, &y).unwrap();
         let error = PredictionError::between(&loo, &y);
         // Not zero (each point unseen), yet small for a smooth function.
         assert!(error.rmse > 1e-6 && error.relative_rmse < 0.1, "{error:?}");
@@ -317,6 +364,17 @@ mod tests {
             .num_threads(threads)
             .build()
             .unwrap()
+    }
+
+    #[test]
+    fn constant_data_give_a_constant_model() {
+        let x = lattice(6);
+        let model = KrigingConfig::default().fit(&x, &[2.5; 6], None).unwrap();
+        assert_eq!(model.predict(&[vec![0.3, 0.9]]).unwrap(), vec![(2.5, 0.0)]);
+        assert_eq!(model.theta(), None);
+        // New, varying data make it a process again.
+        let y: Vec<f64> = x.iter().map(|p| p[0]).collect();
+        assert!(model.refit(&x, &y).unwrap().theta().is_some());
     }
 
     #[test]

@@ -9,9 +9,11 @@
 //! of its own.
 #![warn(missing_docs)]
 
+pub mod feasibility;
 pub mod gp;
 pub mod validation;
 
+pub use feasibility::Feasibility;
 pub use gp::{Kriging, KrigingConfig};
 pub use validation::PredictionError;
 
