@@ -21,8 +21,8 @@ use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::time::{Instant, SystemTime};
-use sweep::error::{Error, IoContext, Result};
 use sweep::errln;
+use sweep::error::{Error, IoContext, Result};
 use sweep::folder::{claim, Intent, CALIBRATION};
 use sweep::output::TOOL_VERSION;
 
@@ -167,7 +167,8 @@ pub fn calibrate(cal: &Calibration, opts: &FitOptions) -> Result<FitReport> {
     let bar = progress_bar(&cal, opts);
     let objective = Objective::new(&cal, Some(journal.path.clone()), bar.clone())?;
     journal.report(objective.replay(), &bar);
-    let termination = pool.install(|| solvers::run(&solver_options(&cal), &objective, bar.clone()))?;
+    let termination =
+        pool.install(|| solvers::run(&solver_options(&cal), &objective, bar.clone()))?;
     let search_evaluations = objective.len();
     let best = objective
         .best_of_first(search_evaluations)
@@ -176,14 +177,15 @@ pub fn calibrate(cal: &Calibration, opts: &FitOptions) -> Result<FitReport> {
         (Some(best), SolverKind::GaussNewton) => {
             // Up to n more evaluations; allowed past the budget, since they are reported.
             let extra = Objective::new(&cal, None, indicatif::ProgressBar::hidden())?;
-            pool.install(|| solvers::confidence(&extra, &best.params)).ok()
+            pool.install(|| solvers::confidence(&extra, &best.params))
+                .ok()
         }
         _ => None,
     };
     let surrogates = match cal.section.solver {
-        SolverKind::Surrogate => Some(pool.install(|| {
-            crate::search::final_models(&objective, &search_settings(&cal))
-        })?),
+        SolverKind::Surrogate => {
+            Some(pool.install(|| crate::search::final_models(&objective, &search_settings(&cal)))?)
+        }
         _ => None,
     };
     let posterior = match (opts.posterior, &best) {
@@ -196,7 +198,13 @@ pub fn calibrate(cal: &Calibration, opts: &FitOptions) -> Result<FitReport> {
     };
     bar.finish_and_clear();
     let evaluations = objective.evaluations();
-    outputs::write_evaluations(&cal, &objective, &evaluations, search_evaluations, &opts.out_dir)?;
+    outputs::write_evaluations(
+        &cal,
+        &objective,
+        &evaluations,
+        search_evaluations,
+        &opts.out_dir,
+    )?;
     if let Some(best) = &best {
         outputs::write_best_toml(&cal, best, search_evaluations, &termination, &opts.out_dir)?;
     }
@@ -432,6 +440,10 @@ fn failure_counts(evals: &[Evaluation]) -> Vec<FailureCount> {
             evaluations,
         })
         .collect();
-    out.sort_by(|a, b| b.evaluations.cmp(&a.evaluations).then(a.reason.cmp(&b.reason)));
+    out.sort_by(|a, b| {
+        b.evaluations
+            .cmp(&a.evaluations)
+            .then(a.reason.cmp(&b.reason))
+    });
     out
 }

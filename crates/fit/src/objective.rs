@@ -527,7 +527,7 @@ impl CalibrationScoring<'_> {
         let cal = self.calibration;
         let runs: Vec<ScenarioRun> = (0..cal.scenarios.len())
             .into_par_iter()
-            .map(|i| self.run_scenario(x, &cal.scenario_cases[i], &cal.metrics))
+            .map(|i| self.run_scenario(x, &cal.scenario_cases[i], &[], &cal.metrics))
             .collect();
         let error = runs
             .iter()
@@ -544,7 +544,8 @@ impl CalibrationScoring<'_> {
             .map(|c| match &c.own_case {
                 None => self.combine(Measure::Scalar(c.metric, c.statistic), &runs)[0],
                 Some(case) => {
-                    let run = self.run_scenario(x, case, std::slice::from_ref(&c.metric));
+                    let metrics = std::slice::from_ref(&c.metric);
+                    let run = self.run_scenario(x, case, &c.own_overrides, metrics);
                     run.metrics.first().copied().flatten()
                 }
             })
@@ -640,9 +641,16 @@ impl CalibrationScoring<'_> {
         }
     }
 
-    /// One case (a scenario's, or a candidate's own) at coefficients `x`, through the one
-    /// path of `sweep::case_run`: a panic or failure is a failed run with its reason.
-    fn run_scenario(&self, x: &[f64], case: &Value, metrics: &[Metric]) -> ScenarioRun {
+    /// One case (a scenario's, or a candidate's own) at coefficients `x`, then `fixed`
+    /// overrides (a candidate's experiment), through the one path of `sweep::case_run`: a
+    /// panic or failure is a failed run with its reason.
+    fn run_scenario(
+        &self,
+        x: &[f64],
+        case: &Value,
+        fixed: &[(String, Value)],
+        metrics: &[Metric],
+    ) -> ScenarioRun {
         let cal = self.calibration;
         let mut case = case.clone();
         for (p, v) in cal.parameters.iter().zip(x) {
@@ -658,7 +666,11 @@ impl CalibrationScoring<'_> {
                 }
             }
         }
-        let outcome = case_run::run_case(case, &cal.dir, &cal.files, metrics, cal.section.window_ft);
+        for (path, value) in fixed {
+            paths::set(&mut case, path, value.clone());
+        }
+        let outcome =
+            case_run::run_case(case, &cal.dir, &cal.files, metrics, cal.section.window_ft);
         ScenarioRun {
             metrics: outcome.metrics,
             reduction: outcome.reduction,

@@ -27,7 +27,12 @@ fn metadata(cal: &Calibration, table: &str) -> Vec<(String, String)> {
 
 /// `posterior-corner.png` and `.svg`: the draws pair by pair over each parameter's bounds,
 /// the marginals over the priors, the twin's truth and the best fit marked.
-pub fn draw_corner(cal: &Calibration, draws: &Draws, best: Option<&Evaluation>, out_dir: &Path) -> Result<()> {
+pub fn draw_corner(
+    cal: &Calibration,
+    draws: &Draws,
+    best: Option<&Evaluation>,
+    out_dir: &Path,
+) -> Result<()> {
     let axes: Vec<report::posterior_figures::CornerAxis> = cal
         .parameters
         .iter()
@@ -41,7 +46,14 @@ pub fn draw_corner(cal: &Calibration, draws: &Draws, best: Option<&Evaluation>, 
                 .map(|k| {
                     let (u0, u1) = ((k as f64 + 0.25) / n as f64, (k as f64 + 0.75) / n as f64);
                     let (x0, x1) = (q(u0), q(u1));
-                    ((x0 + x1) / 2.0, if x1 > x0 { (u1 - u0) / (x1 - x0) } else { f64::NAN })
+                    (
+                        (x0 + x1) / 2.0,
+                        if x1 > x0 {
+                            (u1 - u0) / (x1 - x0)
+                        } else {
+                            f64::NAN
+                        },
+                    )
                 })
                 .collect();
             report::posterior_figures::CornerAxis {
@@ -69,8 +81,14 @@ pub fn write_posterior(cal: &Calibration, draws: &Draws, out_dir: &Path) -> Resu
     let path = out_dir.join("posterior.parquet");
     let n = draws.len();
     let mut columns = vec![
-        Column::new("chain".into(), draws.chain.iter().map(|&c| c as u32).collect::<Vec<u32>>()),
-        Column::new("step".into(), draws.step.iter().map(|&s| s as u32).collect::<Vec<u32>>()),
+        Column::new(
+            "chain".into(),
+            draws.chain.iter().map(|&c| c as u32).collect::<Vec<u32>>(),
+        ),
+        Column::new(
+            "step".into(),
+            draws.step.iter().map(|&s| s as u32).collect::<Vec<u32>>(),
+        ),
     ];
     for (i, p) in cal.parameters.iter().enumerate() {
         columns.push(Column::new(
@@ -148,7 +166,13 @@ pub fn write_evaluations(
         columns.push(Column::new(
             "phase".into(),
             (0..n)
-                .map(|i| if i < search_evaluations { "search" } else { "posterior" })
+                .map(|i| {
+                    if i < search_evaluations {
+                        "search"
+                    } else {
+                        "posterior"
+                    }
+                })
                 .collect::<Vec<&str>>(),
         ));
     }
@@ -209,7 +233,9 @@ pub fn write_best_toml(
         .targets
         .iter()
         .map(|t| match &t.kind {
-            TargetKind::Scalar { goal: Some(goal), .. } => {
+            TargetKind::Scalar {
+                goal: Some(goal), ..
+            } => {
                 format!("{} {}", t.columns().join(", "), goal.describe(t.tolerance))
             }
             _ => format!("{} profile +- {}", t.metric_name(), t.tolerance),

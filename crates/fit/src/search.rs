@@ -35,11 +35,11 @@ pub const LHS_TRIES: usize = 20;
 /// Normal draws per column for the expected improvement.
 pub const EI_SAMPLES: usize = 64;
 /// Uniform candidate points per choice.
-const GLOBAL_CANDIDATES: usize = 2_000;
+const GLOBAL_CANDIDATES: usize = 600;
 /// Best evaluations around which local candidates are drawn.
 const LOCAL_CENTRES: usize = 5;
 /// Local candidates per centre and scale.
-const LOCAL_CANDIDATES: usize = 60;
+const LOCAL_CANDIDATES: usize = 40;
 /// Scales (in unit coordinates) of the local candidates.
 const LOCAL_SCALES: [f64; 3] = [0.1, 0.03, 0.01];
 /// A candidate closer than this (unit coordinates) to an evaluated point is not proposed.
@@ -112,7 +112,11 @@ fn min_distance2(points: &[Vec<f64>]) -> f64 {
 pub fn run(objective: &Objective, settings: &SearchSettings) -> Result<Termination> {
     let space = objective.space();
     let rules = objective.rules();
-    let start = start_design(&space, settings.initial_design.min(objective.max_evaluations()), settings.seed)?;
+    let start = start_design(
+        &space,
+        settings.initial_design.min(objective.max_evaluations()),
+        settings.seed,
+    )?;
     if let Err(stop) = objective.evaluations_at(&start) {
         return Ok(stopped(stop, objective));
     }
@@ -131,7 +135,11 @@ pub fn run(objective: &Objective, settings: &SearchSettings) -> Result<Terminati
         let next = if ok >= 2 {
             let options = ModelOptions {
                 kriging: KrigingConfig {
-                    restarts: if searched_at.is_none() { settings.models.kriging.restarts } else { 2 },
+                    restarts: if searched_at.is_none() {
+                        settings.models.kriging.restarts
+                    } else {
+                        2
+                    },
                     ..settings.models.kriging.clone()
                 },
                 ..settings.models.clone()
@@ -162,13 +170,23 @@ pub fn run(objective: &Objective, settings: &SearchSettings) -> Result<Terminati
 
 /// The models of the search's end, fitted on all its evaluations, with their
 /// cross-validated errors (for `fit.json`).
-pub fn final_models(objective: &Objective, settings: &SearchSettings) -> Result<Vec<crate::surrogates::ModelReport>> {
+pub fn final_models(
+    objective: &Objective,
+    settings: &SearchSettings,
+) -> Result<Vec<crate::surrogates::ModelReport>> {
     let evals = objective.evaluations();
     if evals.iter().filter(|e| e.is_ok()).count() < 3 {
         return Ok(Vec::new());
     }
-    let models = TargetModels::fit(&evals, &objective.space(), &objective.rules(), &settings.models, &LengthScales::default(), Tuning::Search)
-        .map_err(|e| Error::Internal(format!("surrogate models: {e}")))?;
+    let models = TargetModels::fit(
+        &evals,
+        &objective.space(),
+        &objective.rules(),
+        &settings.models,
+        &LengthScales::default(),
+        Tuning::Search,
+    )
+    .map_err(|e| Error::Internal(format!("surrogate models: {e}")))?;
     models
         .target_reports(&objective.column_names())
         .map_err(|e| Error::Internal(format!("surrogate models: {e}")))
@@ -188,13 +206,23 @@ fn stopped(stop: Stop, objective: &Objective) -> Termination {
 }
 
 /// Points farthest from every evaluation (when no model can be fitted yet).
-fn fill(space: &Space, evals: &[Evaluation], count: usize, seed: u64, iteration: u64) -> Vec<Vec<f64>> {
+fn fill(
+    space: &Space,
+    evals: &[Evaluation],
+    count: usize,
+    seed: u64,
+    iteration: u64,
+) -> Vec<Vec<f64>> {
     let mut rng = DesignRng::for_stream(seed, SEARCH_DOMAIN ^ 0xF111, iteration);
     let mut taken: Vec<Vec<f64>> = evals.iter().map(|e| space.to_unit(&e.params)).collect();
     let mut out = Vec::new();
     for _ in 0..count {
         let best = (0..GLOBAL_CANDIDATES)
-            .map(|_| (0..space.dim()).map(|_| rng.unit_f64()).collect::<Vec<f64>>())
+            .map(|_| {
+                (0..space.dim())
+                    .map(|_| rng.unit_f64())
+                    .collect::<Vec<f64>>()
+            })
             .max_by(|a, b| nearest(a, &taken).total_cmp(&nearest(b, &taken)))
             .expect("candidates");
         taken.push(best.clone());
@@ -234,8 +262,9 @@ fn acquisition(
     best_cost: f64,
     draws: &[Vec<f64>],
 ) -> Result<Vec<f64>> {
-    let internal = |e: surrogate::SurrogateError| Error::Internal(format!("surrogate prediction: {e}"));
-    let predicted = models.predict(units).map_err(internal)?;
+    let internal =
+        |e: surrogate::SurrogateError| Error::Internal(format!("surrogate prediction: {e}"));
+    let predicted = models.predict_warped(units).map_err(internal)?;
     let feasible = models.feasibility(units).map_err(internal)?;
     let mut values = vec![0.0; models.rules.len()];
     Ok(predicted
@@ -246,7 +275,7 @@ fn acquisition(
                 .iter()
                 .map(|z| {
                     for (j, ((m, v), z)) in columns.iter().zip(z).enumerate() {
-                        values[j] = m + v.max(0.0).sqrt() * z;
+                        values[j] = models.warps[j].to_value(m + v.max(0.0).sqrt() * z);
                     }
                     (best_cost - models.cost_of(&values)).max(0.0)
                 })
@@ -269,8 +298,27 @@ fn choose(
     let mut rng = DesignRng::for_stream(settings.seed, SEARCH_DOMAIN, 1_000_000 + iteration);
     let draws = normal_draws(models.rules.len(), &mut rng);
     let mut ok: Vec<&Evaluation> = evals.iter().filter(|e| e.is_ok()).collect();
-    ok.sort_by(|a, b| a.cost.total_cmp(&b.cost).then(a.evaluation.cmp(&b.evaluation)));
-    let best_cost = ok.first().map_or(f64::INFINITY, |e| e.cost);
+    ok.sort_by(|a, b| {
+        a.cost
+            .total_cmp(&b.cost)
+            .then(a.evaluation.cmp(&b.evaluation))
+    });
+    // The improvement is over the best cost the models predict at an evaluated point, not
+    // the best observed: with scatter in the targets (a noise ratio fitted), a lucky
+    // evaluation would otherwise leave nothing to improve on (the plug-in expected
+    // improvement for noisy functions, Picheny et al. 2013, Struct. Multidisc. Optim. 48).
+    let evaluated: Vec<Vec<f64>> = ok.iter().map(|e| space.to_unit(&e.params)).collect();
+    let predicted_best = models
+        .predict_values(&evaluated)
+        .map_err(|e| Error::Internal(format!("surrogate prediction: {e}")))?
+        .iter()
+        .map(|v| models.cost_of(v))
+        .fold(f64::INFINITY, f64::min);
+    let best_cost = if ok.is_empty() {
+        f64::INFINITY
+    } else {
+        predicted_best
+    };
     let mut taken: Vec<Vec<f64>> = evals.iter().map(|e| space.to_unit(&e.params)).collect();
     let mut believed = models.clone();
     let mut believed_evals: Vec<Evaluation> = evals.to_vec();
@@ -324,7 +372,7 @@ fn choose(
         if pick + 1 < settings.batch {
             // Kriging believer: the prediction joins the models as an observation.
             let means = believed
-                .predict_means(std::slice::from_ref(&best_u))
+                .predict_values(std::slice::from_ref(&best_u))
                 .map_err(|e| Error::Internal(format!("surrogate prediction: {e}")))?;
             believed_evals.push(Evaluation::scored(
                 x,

@@ -213,7 +213,12 @@ pub fn run(
     if kind == SolverKind::Surrogate {
         let settings = options.search.clone().unwrap_or_else(|| {
             let space = objective.space();
-            crate::search::SearchSettings::defaults(space.dim(), objective.max_evaluations(), 1, seed)
+            crate::search::SearchSettings::defaults(
+                space.dim(),
+                objective.max_evaluations(),
+                1,
+                seed,
+            )
         });
         return crate::search::run(objective, &settings);
     }

@@ -4,15 +4,85 @@
 //! posterior samples with them; both read the cost the objective defines (the same
 //! [`ResidualRule`]s) from their predictions.
 //!
-//! Inputs are the parameters' unit-hypercube coordinates ([`Space::to_unit`]). A failed
+//! Inputs are the parameters' unit-hypercube coordinates ([`Space::to_unit`]). Outputs are
+//! warped ([`Warp`]): u = asinh((a - centre) / scale), centred on the target with a scale of
+//! [`WARP_TOLERANCES`] tolerances, so a value within a few tolerances of its goal is modelled
+//! as it is while the far values of a canopy that glides (a correlation's standard error of
+//! 13,000 ft for a target of 161 +- 60) are compressed instead of setting the model's
+//! variance and length scales for the whole box. A failed
 //! evaluation (a run diverged, the coning period undefined because the canopy did not cone)
 //! is left out of the target models and counted by the feasibility model alone, so it steers
 //! away without distorting the fits.
 
-use crate::config::ResidualRule;
+use crate::config::{Goal, ResidualRule};
 use crate::objective::{Evaluation, Space};
+use rayon::prelude::*;
 use serde::Serialize;
-use surrogate::{Feasibility, Kriging, KrigingConfig, PredictionError, SurrogateError};
+use surrogate::{Feasibility, Hyper, Kriging, KrigingConfig, PredictionError, SurrogateError};
+
+/// The warp's scale in tolerances: within it a value is modelled nearly linearly.
+pub const WARP_TOLERANCES: f64 = 4.0;
+
+/// An output warp, u = asinh((a - centre) / scale), and its inverse.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Warp {
+    /// Where the warp is linear.
+    pub centre: f64,
+    /// Its scale.
+    pub scale: f64,
+}
+
+impl Warp {
+    /// The warp of a target column: centred on its value, bound, or range's middle.
+    pub fn of_rule(rule: &ResidualRule) -> Warp {
+        let centre = match rule.goal {
+            Goal::Value(v) => v,
+            Goal::Bounds {
+                at_least: Some(lo),
+                at_most: Some(hi),
+            } => 0.5 * (lo + hi),
+            Goal::Bounds {
+                at_least: Some(b),
+                at_most: None,
+            }
+            | Goal::Bounds {
+                at_least: None,
+                at_most: Some(b),
+            } => b,
+            Goal::Bounds { .. } => 0.0,
+        };
+        Warp {
+            centre,
+            scale: WARP_TOLERANCES * rule.tolerance,
+        }
+    }
+
+    /// The warp of a candidate observation: centred on the median of its values.
+    pub fn of_values(values: &[f64], tolerance: f64) -> Warp {
+        let mut sorted = values.to_vec();
+        sorted.sort_by(f64::total_cmp);
+        Warp {
+            centre: sorted.get(sorted.len() / 2).copied().unwrap_or(0.0),
+            scale: WARP_TOLERANCES * tolerance,
+        }
+    }
+
+    /// The warped value.
+    pub fn to_u(&self, a: f64) -> f64 {
+        ((a - self.centre) / self.scale).asinh()
+    }
+
+    /// The value of a warped one.
+    pub fn to_value(&self, u: f64) -> f64 {
+        self.centre + self.scale * u.sinh()
+    }
+
+    /// The variance in the value's unit of a warped prediction (mean, variance), by the
+    /// derivative at the mean.
+    pub fn value_variance(&self, mean: f64, variance: f64) -> f64 {
+        (self.scale * mean.cosh()).powi(2) * variance
+    }
+}
 
 /// How the models are fitted.
 #[derive(Debug, Clone)]
@@ -32,16 +102,16 @@ impl Default for ModelOptions {
     }
 }
 
-/// Length scales to start (or keep) from: one list per model, in the order of
-/// [`TargetModels::length_scales`].
+/// Hyper-parameters (length scales and noise ratio) to start (or keep) from, one per model,
+/// in the order of [`TargetModels::length_scales`].
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct LengthScales {
     /// Per target column.
-    pub targets: Vec<Option<Vec<f64>>>,
+    pub targets: Vec<Option<Hyper>>,
     /// Per candidate observation.
-    pub observations: Vec<Option<Vec<f64>>>,
+    pub observations: Vec<Option<Hyper>>,
     /// The feasibility model's.
-    pub feasibility: Option<Vec<f64>>,
+    pub feasibility: Option<Hyper>,
 }
 
 /// Whether a fit searches the length scales by maximum likelihood or keeps given ones.
@@ -60,8 +130,10 @@ pub struct TargetModels {
     pub space: Space,
     /// The residual rules, one per target column.
     pub rules: Vec<ResidualRule>,
+    /// The output warps, one per target column.
+    pub warps: Vec<Warp>,
     targets: Vec<Kriging>,
-    observations: Vec<Option<Kriging>>,
+    observations: Vec<Option<(Kriging, Warp)>>,
     feasibility: Feasibility,
     /// Unit coordinates of the evaluations the target models were fitted on.
     points: Vec<Vec<f64>>,
@@ -144,24 +216,47 @@ impl TargetModels {
         start: &LengthScales,
         tuning: Tuning,
     ) -> Result<TargetModels, SurrogateError> {
+        Self::fit_with_tolerances(evals, space, rules, &[], options, start, tuning)
+    }
+
+    /// [`TargetModels::fit`] with the candidates' tolerances (their warps' scales).
+    pub fn fit_with_tolerances(
+        evals: &[Evaluation],
+        space: &Space,
+        rules: &[ResidualRule],
+        candidate_tolerances: &[f64],
+        options: &ModelOptions,
+        start: &LengthScales,
+        tuning: Tuning,
+    ) -> Result<TargetModels, SurrogateError> {
+        let warps: Vec<Warp> = rules.iter().map(Warp::of_rule).collect();
         let ok: Vec<&Evaluation> = evals.iter().filter(|e| e.is_ok()).collect();
         let keep = select(&ok, space, options.max_points);
         let points: Vec<Vec<f64>> = keep.iter().map(|&i| space.to_unit(&ok[i].params)).collect();
         let values: Vec<Vec<f64>> = keep
             .iter()
-            .map(|&i| ok[i].achieved.iter().map(|a| a.unwrap_or(f64::NAN)).collect())
+            .map(|&i| {
+                ok[i]
+                    .achieved
+                    .iter()
+                    .map(|a| a.unwrap_or(f64::NAN))
+                    .collect()
+            })
             .collect();
-        let observed: Vec<Vec<Option<f64>>> = keep.iter().map(|&i| ok[i].observed.clone()).collect();
-        let one = |x: &[Vec<f64>], y: &[f64], scales: Option<&Vec<f64>>| -> Result<Kriging, SurrogateError> {
-            match (tuning, scales) {
-                (Tuning::Keep, Some(theta)) => options.kriging.fit_fixed(x, y, theta),
-                (_, scales) => options.kriging.fit(x, y, scales.map(Vec::as_slice)),
-            }
-        };
+        let observed: Vec<Vec<Option<f64>>> =
+            keep.iter().map(|&i| ok[i].observed.clone()).collect();
+        let one =
+            |x: &[Vec<f64>], y: &[f64], start: Option<&Hyper>| -> Result<Kriging, SurrogateError> {
+                match (tuning, start) {
+                    (Tuning::Keep, Some(hyper)) => options.kriging.fit_fixed(x, y, hyper),
+                    (_, start) => options.kriging.fit(x, y, start),
+                }
+            };
         let columns = rules.len();
         let targets = (0..columns)
+            .into_par_iter()
             .map(|j| {
-                let y: Vec<f64> = values.iter().map(|v| v[j]).collect();
+                let y: Vec<f64> = values.iter().map(|v| warps[j].to_u(v[j])).collect();
                 one(&points, &y, start.targets.get(j).and_then(Option::as_ref))
             })
             .collect::<Result<Vec<_>, _>>()?;
@@ -176,17 +271,30 @@ impl TargetModels {
                 if x.len() < 3 {
                     return Ok(None);
                 }
-                one(&x, &y, start.observations.get(c).and_then(Option::as_ref)).map(Some)
+                let tolerance = candidate_tolerances.get(c).copied().unwrap_or(1.0);
+                let warp = Warp::of_values(&y, tolerance);
+                let u: Vec<f64> = y.iter().map(|v| warp.to_u(*v)).collect();
+                one(&x, &u, start.observations.get(c).and_then(Option::as_ref))
+                    .map(|m| Some((m, warp)))
             })
             .collect::<Result<Vec<_>, _>>()?;
         let all: Vec<&Evaluation> = evals.iter().collect();
         let labelled = select(&all, space, options.max_points);
-        let label_points: Vec<Vec<f64>> = labelled.iter().map(|&i| space.to_unit(&all[i].params)).collect();
+        let label_points: Vec<Vec<f64>> = labelled
+            .iter()
+            .map(|&i| space.to_unit(&all[i].params))
+            .collect();
         let labels: Vec<bool> = labelled.iter().map(|&i| all[i].is_ok()).collect();
-        let feasibility = Feasibility::fit(&options.kriging, &label_points, &labels, start.feasibility.as_deref())?;
+        let feasibility = Feasibility::fit(
+            &options.kriging,
+            &label_points,
+            &labels,
+            start.feasibility.as_ref(),
+        )?;
         Ok(TargetModels {
             space: space.clone(),
             rules: rules.to_vec(),
+            warps,
             targets,
             observations,
             feasibility,
@@ -199,13 +307,13 @@ impl TargetModels {
     /// The length scales of every model, to start the next fit from.
     pub fn length_scales(&self) -> LengthScales {
         LengthScales {
-            targets: self.targets.iter().map(Kriging::theta).collect(),
+            targets: self.targets.iter().map(Kriging::hyper).collect(),
             observations: self
                 .observations
                 .iter()
-                .map(|m| m.as_ref().and_then(Kriging::theta))
+                .map(|m| m.as_ref().and_then(|(m, _)| m.hyper()))
                 .collect(),
-            feasibility: self.feasibility.theta(),
+            feasibility: self.feasibility.hyper(),
         }
     }
 
@@ -214,12 +322,15 @@ impl TargetModels {
         self.points.len()
     }
 
-    /// Predictive mean and variance of every target column at each unit point:
-    /// `[point][column]`.
-    pub fn predict(&self, units: &[Vec<f64>]) -> Result<Vec<Vec<(f64, f64)>>, SurrogateError> {
+    /// Predictive mean and variance of every target column's warped value ([`Warp`]) at each
+    /// unit point: `[point][column]`.
+    pub fn predict_warped(
+        &self,
+        units: &[Vec<f64>],
+    ) -> Result<Vec<Vec<(f64, f64)>>, SurrogateError> {
         let per_column = self
             .targets
-            .iter()
+            .par_iter()
             .map(|m| m.predict(units))
             .collect::<Result<Vec<_>, _>>()?;
         Ok((0..units.len())
@@ -227,26 +338,39 @@ impl TargetModels {
             .collect())
     }
 
-    /// Predictive means only: `[point][column]`.
-    pub fn predict_means(&self, units: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, SurrogateError> {
+    /// The predicted values (the warped prediction's median, in each column's unit):
+    /// `[point][column]`.
+    pub fn predict_values(&self, units: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, SurrogateError> {
         let per_column = self
             .targets
-            .iter()
-            .map(|m| m.predict_mean(units))
-            .collect::<Result<Vec<_>, _>>()?;
+            .par_iter()
+            .zip(&self.warps)
+            .map(|(m, w)| {
+                Ok(m.predict_mean(units)?
+                    .into_iter()
+                    .map(|u| w.to_value(u))
+                    .collect::<Vec<f64>>())
+            })
+            .collect::<Result<Vec<_>, SurrogateError>>()?;
         Ok((0..units.len())
             .map(|i| per_column.iter().map(|c| c[i]).collect())
             .collect())
     }
 
-    /// Predictive mean and variance of candidate `c` (`None` if it had too few values).
+    /// Predicted value and its variance (both in the candidate's unit) of candidate `c`
+    /// (`None` if it had too few values).
     pub fn predict_observation(
         &self,
         c: usize,
         units: &[Vec<f64>],
     ) -> Result<Option<Vec<(f64, f64)>>, SurrogateError> {
         match self.observations.get(c).and_then(Option::as_ref) {
-            Some(m) => m.predict(units).map(Some),
+            Some((m, w)) => Ok(Some(
+                m.predict(units)?
+                    .into_iter()
+                    .map(|(mu, var)| (w.to_value(mu), w.value_variance(mu, var)))
+                    .collect(),
+            )),
             None => Ok(None),
         }
     }
@@ -270,7 +394,8 @@ impl TargetModels {
         (0..self.targets.len())
             .map(|j| {
                 let y: Vec<f64> = self.values.iter().map(|v| v[j]).collect();
-                let error = self.cross_validated(&self.targets[j], &self.points, &y)?;
+                let error =
+                    self.cross_validated(&self.targets[j], self.warps[j], &self.points, &y)?;
                 Ok(ModelReport {
                     column: columns.get(j).cloned().unwrap_or_default(),
                     evaluations: self.points.len(),
@@ -283,17 +408,20 @@ impl TargetModels {
     }
 
     /// Each candidate model's cross-validated error (candidates with too few values left out).
-    pub fn observation_reports(&self, names: &[String]) -> Result<Vec<ModelReport>, SurrogateError> {
+    pub fn observation_reports(
+        &self,
+        names: &[String],
+    ) -> Result<Vec<ModelReport>, SurrogateError> {
         let mut out = Vec::new();
         for (c, model) in self.observations.iter().enumerate() {
-            let Some(model) = model else { continue };
+            let Some((model, warp)) = model else { continue };
             let (x, y): (Vec<Vec<f64>>, Vec<f64>) = self
                 .points
                 .iter()
                 .zip(&self.observed)
                 .filter_map(|(p, o)| o.get(c).copied().flatten().map(|v| (p.clone(), v)))
                 .unzip();
-            let error = self.cross_validated(model, &x, &y)?;
+            let error = self.cross_validated(model, *warp, &x, &y)?;
             out.push(ModelReport {
                 column: names.get(c).cloned().unwrap_or_default(),
                 evaluations: x.len(),
@@ -305,11 +433,23 @@ impl TargetModels {
         Ok(out)
     }
 
-    fn cross_validated(&self, model: &Kriging, x: &[Vec<f64>], y: &[f64]) -> Result<PredictionError, SurrogateError> {
+    /// Cross-validated error of a model (of warped values) in the value's unit.
+    fn cross_validated(
+        &self,
+        model: &Kriging,
+        warp: Warp,
+        x: &[Vec<f64>],
+        y: &[f64],
+    ) -> Result<PredictionError, SurrogateError> {
         if x.len() < 3 {
             return Ok(PredictionError::between(&[], &[]));
         }
-        let predicted = model.cross_validate(x, y)?;
+        let u: Vec<f64> = y.iter().map(|v| warp.to_u(*v)).collect();
+        let predicted: Vec<f64> = model
+            .cross_validate(x, &u)?
+            .into_iter()
+            .map(|u| warp.to_value(u))
+            .collect();
         Ok(PredictionError::between(&predicted, y))
     }
 }

@@ -31,7 +31,12 @@ pub struct CornerAxis {
 }
 
 /// Draws `draws` (`[draw][parameter]`) as `dir/posterior-corner.png` and `.svg`.
-pub fn corner(dir: &Path, title: &str, axes: &[CornerAxis], draws: &[Vec<f64>]) -> Result<[PathBuf; 2]> {
+pub fn corner(
+    dir: &Path,
+    title: &str,
+    axes: &[CornerAxis],
+    draws: &[Vec<f64>],
+) -> Result<[PathBuf; 2]> {
     let d = axes.len();
     let step = (draws.len() / SCATTER_POINTS).max(1);
     let shown: Vec<&Vec<f64>> = draws.iter().step_by(step).collect();
@@ -46,7 +51,15 @@ pub fn corner(dir: &Path, title: &str, axes: &[CornerAxis], draws: &[Vec<f64>]) 
             } else if col == row {
                 marginal(&axes[row], draws.iter().map(|x| x[row]), row + 1 == d)
             } else {
-                pair(&axes[col], &axes[row], &shown, col, row, row + 1 == d, col == 0)
+                pair(
+                    &axes[col],
+                    &axes[row],
+                    &shown,
+                    col,
+                    row,
+                    row + 1 == d,
+                    col == 0,
+                )
             };
             panels.push(panel);
         }
@@ -78,7 +91,12 @@ fn marginal(axis: &CornerAxis, values: impl Iterator<Item = f64>, bottom: bool) 
     let bars: Vec<(f64, f64)> = counts
         .iter()
         .enumerate()
-        .map(|(i, c)| (axis.low + (i as f64 + 0.5) * width, *c as f64 / (n.max(1) as f64 * width)))
+        .map(|(i, c)| {
+            (
+                axis.low + (i as f64 + 0.5) * width,
+                *c as f64 / (n.max(1) as f64 * width),
+            )
+        })
         .collect();
     let top = bars.iter().map(|b| b.1).fold(0.0, f64::max);
     let mut series = vec![
@@ -89,11 +107,19 @@ fn marginal(axis: &CornerAxis, values: impl Iterator<Item = f64>, bottom: bool) 
         series.push(Series::line("truth", color(7), vec![(t, 0.0), (t, top)]));
     }
     if let Some(b) = axis.best {
-        series.push(Series::dashed("best fit", color(1), vec![(b, 0.0), (b, top)]));
+        series.push(Series::dashed(
+            "best fit",
+            color(1),
+            vec![(b, 0.0), (b, top)],
+        ));
     }
     Panel {
         title: axis.label.clone(),
-        x_label: if bottom { axis.label.clone() } else { String::new() },
+        x_label: if bottom {
+            axis.label.clone()
+        } else {
+            String::new()
+        },
         y_label: String::new(),
         x_range: Some([axis.low, axis.high]),
         series,
@@ -111,12 +137,10 @@ fn pair(
     bottom: bool,
     left: bool,
 ) -> Panel {
-    let mut series = vec![Series::points(
-        "",
-        color(0),
-        shown.iter().map(|p| (p[i], p[j])).collect(),
-    )
-    .faint(0.15)];
+    let mut series =
+        vec![
+            Series::points("", color(0), shown.iter().map(|p| (p[i], p[j])).collect()).faint(0.15),
+        ];
     if let (Some(a), Some(b)) = (x.truth, y.truth) {
         series.push(Series::points("truth", color(7), vec![(a, b)]));
     }
@@ -124,7 +148,11 @@ fn pair(
         series.push(Series::points("best fit", color(1), vec![(a, b)]));
     }
     Panel {
-        x_label: if bottom { x.label.clone() } else { String::new() },
+        x_label: if bottom {
+            x.label.clone()
+        } else {
+            String::new()
+        },
         y_label: if left { y.label.clone() } else { String::new() },
         x_range: Some([x.low, x.high]),
         y_range: Some([y.low, y.high]),
@@ -164,6 +192,9 @@ mod tests {
         for i in 0..3 {
             assert!(text.contains(&format!("p{i}_ft")), "p{i}_ft missing");
         }
-        assert!(text.matches("<circle").count() > 3 * 400, "scatter points drawn");
+        assert!(
+            text.matches("<circle").count() > 3 * 400,
+            "scatter points drawn"
+        );
     }
 }

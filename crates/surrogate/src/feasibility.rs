@@ -4,7 +4,7 @@
 //! optimisation uses for unknown constraints; it steers a search away from failures without
 //! putting made-up values into the models of the targets.
 
-use crate::{Kriging, KrigingConfig, SurrogateError};
+use crate::{Hyper, Kriging, KrigingConfig, SurrogateError};
 
 /// A fitted feasibility model.
 #[derive(Debug, Clone)]
@@ -26,7 +26,7 @@ impl Feasibility {
         config: &KrigingConfig,
         x: &[Vec<f64>],
         feasible: &[bool],
-        theta_start: Option<&[f64]>,
+        start: Option<&Hyper>,
     ) -> Result<Feasibility, SurrogateError> {
         if feasible.is_empty() {
             return Err(SurrogateError::TooFewPoints { have: 0, need: 1 });
@@ -41,7 +41,7 @@ impl Feasibility {
             .map(|f| if *f { 1.0 } else { -1.0 })
             .collect();
         Ok(Feasibility {
-            labels: Labels::Mixed(config.fit(x, &y, theta_start)?),
+            labels: Labels::Mixed(config.fit(x, &y, start)?),
         })
     }
 
@@ -60,11 +60,11 @@ impl Feasibility {
         }
     }
 
-    /// The labels' model's length scales (none when every point had the same outcome).
-    pub fn theta(&self) -> Option<Vec<f64>> {
+    /// The labels' model's hyper-parameters (none when every point had the same outcome).
+    pub fn hyper(&self) -> Option<Hyper> {
         match &self.labels {
             Labels::All(_) => None,
-            Labels::Mixed(m) => m.theta(),
+            Labels::Mixed(m) => m.hyper(),
         }
     }
 }

@@ -1,13 +1,22 @@
 //! Kriging (Gaussian-process regression) of one output over the unit hypercube, on egobox's
-//! `egobox-gp` (ONERA): a constant mean and a Matern 5/2 correlation with one length scale
-//! per input, its hyper-parameters by maximum likelihood.
+//! `egobox-gp` (ONERA): a constant mean, a Matern 5/2 correlation with one length scale per
+//! input, and a noise ratio (egobox's "nugget", the variance of what the model does not
+//! follow over the process's), all by maximum likelihood.
 //!
 //! Inputs are coordinates in [0, 1]^d (the caller maps parameter bounds onto them); egobox
 //! standardises inputs and output itself. Three steps, as linfa's estimators have them:
 //! [`KrigingConfig`] says how to fit, [`KrigingConfig::fit`] returns a [`Kriging`], and only a
-//! fitted model predicts. [`Kriging::refit`] keeps the length scales and takes new data (one
-//! factorisation, no likelihood search), which is what a sequential design needs between
-//! searches; [`Kriging::cross_validate`] measures the model on points it was not fitted on.
+//! fitted model predicts. [`Kriging::refit`] keeps the hyper-parameters ([`Hyper`]) and takes
+//! new data (one factorisation, no likelihood search), which is what a sequential design
+//! needs between searches; [`Kriging::cross_validate`] measures the model on points it was
+//! not fitted on.
+//!
+//! Why a noise ratio: a statistic over many runs of a chaotic descent (the pooled
+//! correlation of 25 coning canopies) moves by more than its tolerance between parameter
+//! values a hair apart. An interpolating model would chase that scatter; egobox fixes its
+//! nugget, so [`KrigingConfig::fit`] searches the length scales once, then picks the noise
+//! ratio of [`KrigingConfig::noise_ratios`] with the highest likelihood at those scales, and
+//! searches the scales again from there if it changed.
 //!
 //! Determinism: egobox starts its likelihood search from the given length scales plus, when
 //! `restarts >= 2`, a Latin hypercube of starts drawn from a fixed seed; with exactly one
@@ -34,9 +43,10 @@ pub struct KrigingConfig {
     /// Bounds of each correlation parameter theta (egobox's scale: correlation
     /// exp(-theta d^2)-like in standardised inputs; small theta is a smooth response).
     pub theta_bounds: (f64, f64),
-    /// Diagonal jitter relative to the correlation matrix's unit diagonal (0 interpolates;
-    /// egobox's default is 100 machine epsilons).
-    pub nugget: f64,
+    /// The noise ratios tried. The length scales are first searched at the first, a moderate
+    /// one: searched at a tiny one they would shrink to thread the scatter, and no noise
+    /// ratio would then look better.
+    pub noise_ratios: Vec<f64>,
 }
 
 impl Default for KrigingConfig {
@@ -44,9 +54,18 @@ impl Default for KrigingConfig {
         KrigingConfig {
             restarts: 4,
             theta_bounds: (1e-2, 1e2),
-            nugget: 1e-10,
+            noise_ratios: vec![1e-2, 1e-10, 1e-6, 1e-3, 1e-1, 0.3],
         }
     }
+}
+
+/// A model's hyper-parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Hyper {
+    /// Correlation parameters, one per input.
+    pub theta: Vec<f64>,
+    /// Noise variance over the process variance.
+    pub noise_ratio: f64,
 }
 
 /// A fitted Kriging model of one output.
@@ -58,11 +77,11 @@ pub struct Kriging {
     points: usize,
 }
 
-/// What was fitted: a Gaussian process, or, when every value was the same, that value (a
-/// process of zero variance, which egobox's standardisation cannot take).
+/// What was fitted: a Gaussian process and its noise ratio, or, when every value was the
+/// same, that value (a process of zero variance, which egobox's standardisation cannot take).
 #[derive(Debug, Clone)]
 enum Fitted {
-    Process(Box<Gp>),
+    Process(Box<Gp>, f64),
     Constant(f64),
 }
 
@@ -80,7 +99,9 @@ fn matrix(x: &[Vec<f64>], dim: usize) -> Result<Array2<f64>, SurrogateError> {
 fn check_data(x: &[Vec<f64>], y: &[f64]) -> Result<usize, SurrogateError> {
     let dim = x.first().map_or(0, Vec::len);
     if dim == 0 {
-        return Err(SurrogateError::Shape("no points, or points without coordinates".into()));
+        return Err(SurrogateError::Shape(
+            "no points, or points without coordinates".into(),
+        ));
     }
     if x.len() != y.len() {
         return Err(SurrogateError::Shape(format!(
@@ -104,43 +125,91 @@ fn check_data(x: &[Vec<f64>], y: &[f64]) -> Result<usize, SurrogateError> {
 }
 
 impl KrigingConfig {
-    /// Fits a model to `y` at points `x` (each in [0, 1]^d), searching the length scales by
-    /// maximum likelihood from `theta_start` (one per input; `None`: egobox's 0.1 each).
+    /// Fits a model to `y` at points `x` (each in [0, 1]^d) by maximum likelihood, starting
+    /// the search from `start` (`None`: egobox's 0.1 for each length scale, the first noise
+    /// ratio).
     pub fn fit(
         &self,
         x: &[Vec<f64>],
         y: &[f64],
-        theta_start: Option<&[f64]>,
+        start: Option<&Hyper>,
     ) -> Result<Kriging, SurrogateError> {
         let dim = check_data(x, y)?;
-        let init = match theta_start {
-            Some(t) if t.len() == dim => Array1::from_vec(t.to_vec()),
-            Some(t) => {
+        if y.iter().all(|v| *v == y[0]) {
+            return Ok(self.constant(y[0], dim, x.len()));
+        }
+        let init = match start {
+            Some(h) if h.theta.len() == dim => Array1::from_vec(h.theta.clone()),
+            Some(h) => {
                 return Err(SurrogateError::Shape(format!(
                     "{} starting length scales for {dim} inputs",
-                    t.len()
+                    h.theta.len()
                 )))
             }
             None => Array1::from_elem(dim, 0.1),
         };
+        let first_noise = start
+            .map(|h| h.noise_ratio)
+            .or(self.noise_ratios.first().copied())
+            .unwrap_or(1e-10);
         let (lo, hi) = self.theta_bounds;
-        let tuning = ThetaTuning::Full {
-            init: init.mapv(|t| t.clamp(lo, hi)),
-            bounds: Array1::from_elem(dim, (lo, hi)),
+        let search = |init: Array1<f64>, noise: f64, restarts: usize| {
+            let tuning = ThetaTuning::Full {
+                init: init.mapv(|t| t.clamp(lo, hi)),
+                bounds: Array1::from_elem(dim, (lo, hi)),
+            };
+            self.fit_with(x, y, dim, tuning, noise, restarts)
         };
-        self.fit_with(x, y, dim, tuning)
+        let searched = search(init, first_noise, self.restarts)?;
+        let Fitted::Process(gp, _) = &searched.fit else {
+            return Ok(searched);
+        };
+        // The noise ratio of highest likelihood at the searched length scales ...
+        let theta = gp.theta().clone();
+        let mut best = (gp.likelihood(), first_noise);
+        for &noise in self.noise_ratios.iter().filter(|n| **n != first_noise) {
+            let at = self.fit_with(x, y, dim, ThetaTuning::Fixed(theta.clone()), noise, 0)?;
+            if let Fitted::Process(g, _) = &at.fit {
+                if g.likelihood() > best.0 {
+                    best = (g.likelihood(), noise);
+                }
+            }
+        }
+        if best.1 == first_noise {
+            return Ok(searched);
+        }
+        // ... and the length scales searched again from there (a local search).
+        search(theta, best.1, 0)
     }
 
-    /// Fits a model with the given length scales kept (one factorisation, no search).
-    pub fn fit_fixed(&self, x: &[Vec<f64>], y: &[f64], theta: &[f64]) -> Result<Kriging, SurrogateError> {
+    /// Fits a model with the given hyper-parameters kept (one factorisation, no search).
+    pub fn fit_fixed(
+        &self,
+        x: &[Vec<f64>],
+        y: &[f64],
+        hyper: &Hyper,
+    ) -> Result<Kriging, SurrogateError> {
         let dim = check_data(x, y)?;
-        if theta.len() != dim {
+        if hyper.theta.len() != dim {
             return Err(SurrogateError::Shape(format!(
                 "{} length scales for {dim} inputs",
-                theta.len()
+                hyper.theta.len()
             )));
         }
-        self.fit_with(x, y, dim, ThetaTuning::Fixed(Array1::from_vec(theta.to_vec())))
+        if y.iter().all(|v| *v == y[0]) {
+            return Ok(self.constant(y[0], dim, x.len()));
+        }
+        let fixed = ThetaTuning::Fixed(Array1::from_vec(hyper.theta.clone()));
+        self.fit_with(x, y, dim, fixed, hyper.noise_ratio, 0)
+    }
+
+    fn constant(&self, value: f64, dim: usize, points: usize) -> Kriging {
+        Kriging {
+            fit: Fitted::Constant(value),
+            config: self.clone(),
+            dim,
+            points,
+        }
     }
 
     fn fit_with(
@@ -149,26 +218,20 @@ impl KrigingConfig {
         y: &[f64],
         dim: usize,
         tuning: ThetaTuning<f64>,
+        noise_ratio: f64,
+        restarts: usize,
     ) -> Result<Kriging, SurrogateError> {
-        if y.iter().all(|v| *v == y[0]) {
-            return Ok(Kriging {
-                fit: Fitted::Constant(y[0]),
-                config: self.clone(),
-                dim,
-                points: x.len(),
-            });
-        }
         // One restart would be drawn from entropy (module comment): never ask for it.
-        let restarts = if self.restarts == 1 { 2 } else { self.restarts };
+        let restarts = if restarts == 1 { 2 } else { restarts };
         let data = Dataset::new(matrix(x, dim)?, Array1::from_vec(y.to_vec()));
         let gp = Gp::params(ConstantMean::default(), Matern52Corr::default())
             .theta_tuning(tuning)
             .n_start(restarts)
-            .nugget(self.nugget.max(f64::EPSILON))
+            .nugget(noise_ratio.max(f64::EPSILON))
             .fit(&data)
             .map_err(|e| SurrogateError::Fit(e.to_string()))?;
         Ok(Kriging {
-            fit: Fitted::Process(Box::new(gp)),
+            fit: Fitted::Process(Box::new(gp), noise_ratio),
             config: self.clone(),
             dim,
             points: x.len(),
@@ -187,15 +250,23 @@ impl Kriging {
         self.points
     }
 
-    /// The fitted correlation parameters, one per input (none for constant data).
-    pub fn theta(&self) -> Option<Vec<f64>> {
+    /// The fitted hyper-parameters (none for constant data).
+    pub fn hyper(&self) -> Option<Hyper> {
         match &self.fit {
-            Fitted::Process(gp) => Some(gp.theta().to_vec()),
+            Fitted::Process(gp, noise) => Some(Hyper {
+                theta: gp.theta().to_vec(),
+                noise_ratio: *noise,
+            }),
             Fitted::Constant(_) => None,
         }
     }
 
-    /// A model of new data with these length scales kept (no likelihood search).
+    /// The fitted correlation parameters, one per input (none for constant data).
+    pub fn theta(&self) -> Option<Vec<f64>> {
+        self.hyper().map(|h| h.theta)
+    }
+
+    /// A model of new data with these hyper-parameters kept (no likelihood search).
     pub fn refit(&self, x: &[Vec<f64>], y: &[f64]) -> Result<Kriging, SurrogateError> {
         let dim = check_data(x, y)?;
         if dim != self.dim {
@@ -204,24 +275,22 @@ impl Kriging {
                 self.dim
             )));
         }
-        match &self.fit {
-            Fitted::Process(gp) => {
-                let fixed = ThetaTuning::Fixed(gp.theta().clone());
-                self.config.fit_with(x, y, dim, fixed)
-            }
+        match self.hyper() {
+            Some(h) => self.config.fit_fixed(x, y, &h),
             // Constant data had no length scales: search them now.
-            Fitted::Constant(_) => self.config.fit(x, y, None),
+            None => self.config.fit(x, y, None),
         }
     }
 
-    /// The predictive mean and variance at each point.
+    /// The predictive mean and variance (of the underlying function, without the noise) at
+    /// each point.
     pub fn predict(&self, x: &[Vec<f64>]) -> Result<Vec<(f64, f64)>, SurrogateError> {
         if x.is_empty() {
             return Ok(Vec::new());
         }
         let m = matrix(x, self.dim)?;
         let gp = match &self.fit {
-            Fitted::Process(gp) => gp,
+            Fitted::Process(gp, _) => gp,
             Fitted::Constant(c) => return Ok(vec![(*c, 0.0); x.len()]),
         };
         let (mean, var) = gp
@@ -237,7 +306,7 @@ impl Kriging {
         }
         let m = matrix(x, self.dim)?;
         let gp = match &self.fit {
-            Fitted::Process(gp) => gp,
+            Fitted::Process(gp, _) => gp,
             Fitted::Constant(c) => return Ok(vec![*c; x.len()]),
         };
         let mean = gp
@@ -261,7 +330,8 @@ impl Kriging {
         let folds = x.len().min(CROSS_VALIDATION_FOLDS);
         let mut predicted = vec![f64::NAN; x.len()];
         for fold in 0..folds {
-            let (train, test): (Vec<usize>, Vec<usize>) = (0..x.len()).partition(|i| i % folds != fold);
+            let (train, test): (Vec<usize>, Vec<usize>) =
+                (0..x.len()).partition(|i| i % folds != fold);
             let xs: Vec<Vec<f64>> = train.iter().map(|&i| x[i].clone()).collect();
             let ys: Vec<f64> = train.iter().map(|&i| y[i]).collect();
             let model = self.refit(&xs, &ys)?;
@@ -331,10 +401,13 @@ mod tests {
         let model = KrigingConfig::default().fit(&x, &y, None).unwrap();
         let shifted: Vec<f64> = y.iter().map(|v| v + 1.0).collect();
         let again = model.refit(&x, &shifted).unwrap();
-        assert_eq!(again.theta(), model.theta());
+        assert_eq!(again.hyper(), model.hyper());
         let m = again.predict_mean(&[vec![0.3, 0.4]]).unwrap()[0];
         let m0 = model.predict_mean(&[vec![0.3, 0.4]]).unwrap()[0];
-        assert!((m - m0 - 1.0).abs() < 1e-9, "a constant shift moves the mean by it");
+        assert!(
+            (m - m0 - 1.0).abs() < 1e-9,
+            "a constant shift moves the mean by it"
+        );
         let loo = model.cross_validate(&x, &y).unwrap();
         let error = PredictionError::between(&loo, &y);
         // Not zero (each point unseen), yet small for a smooth function.
@@ -367,11 +440,36 @@ mod tests {
     }
 
     #[test]
+    fn scatter_is_told_from_signal_by_the_noise_ratio() {
+        // A smooth trend plus a deterministic scatter of 0.3 (a chaotic statistic's): the
+        // fitted noise ratio is large, and the model follows the trend, not the scatter.
+        let x = lattice(60);
+        let trend = |p: &[f64]| 2.0 * p[0] + p[1];
+        let y: Vec<f64> = x
+            .iter()
+            .enumerate()
+            .map(|(i, p)| trend(p) + 0.3 * ((i * 7919 % 13) as f64 / 6.0 - 1.0))
+            .collect();
+        let model = KrigingConfig::default().fit(&x, &y, None).unwrap();
+        let noise = model.hyper().unwrap().noise_ratio;
+        assert!(noise >= 1e-2, "noise ratio {noise}");
+        let probe = lattice(37);
+        let predicted = model.predict_mean(&probe).unwrap();
+        let truth: Vec<f64> = probe.iter().map(|p| trend(p)).collect();
+        let e = PredictionError::between(&predicted, &truth);
+        assert!(e.rmse < 0.15, "{e:?}");
+        // Smooth data keep a small noise ratio.
+        let smooth: Vec<f64> = x.iter().map(|p| branin_like(p)).collect();
+        let exact = KrigingConfig::default().fit(&x, &smooth, None).unwrap();
+        assert!(exact.hyper().unwrap().noise_ratio <= 1e-3);
+    }
+
+    #[test]
     fn constant_data_give_a_constant_model() {
         let x = lattice(6);
         let model = KrigingConfig::default().fit(&x, &[2.5; 6], None).unwrap();
         assert_eq!(model.predict(&[vec![0.3, 0.9]]).unwrap(), vec![(2.5, 0.0)]);
-        assert_eq!(model.theta(), None);
+        assert_eq!(model.hyper(), None);
         // New, varying data make it a process again.
         let y: Vec<f64> = x.iter().map(|p| p[0]).collect();
         assert!(model.refit(&x, &y).unwrap().theta().is_some());

@@ -14,7 +14,7 @@ pub mod gp;
 pub mod validation;
 
 pub use feasibility::Feasibility;
-pub use gp::{Kriging, KrigingConfig};
+pub use gp::{Hyper, Kriging, KrigingConfig};
 pub use validation::PredictionError;
 
 /// Why a surrogate could not be fitted or asked.

@@ -123,7 +123,8 @@ pub struct Candidate {
     pub tolerance: f64,
     /// Its own scenario's case (the base case with its overrides), if it has one.
     pub own_case: Option<Value>,
-    /// Its own scenario's overrides, as written (for reports).
+    /// Its own scenario's overrides. They may set a tuned parameter (an experiment at a
+    /// known release spin, say): applied after the parameters, they win.
     pub own_overrides: Vec<(String, Value)>,
 }
 
@@ -414,7 +415,12 @@ impl Calibration {
     /// Simulation runs per evaluation: one per scenario, one per candidate with a scenario
     /// of its own.
     pub fn runs_per_evaluation(&self) -> usize {
-        self.scenarios.len() + self.candidates.iter().filter(|c| c.own_case.is_some()).count()
+        self.scenarios.len()
+            + self
+                .candidates
+                .iter()
+                .filter(|c| c.own_case.is_some())
+                .count()
     }
 
     /// Column names of the achieved values, one per residual, in target order.
@@ -444,10 +450,9 @@ fn check_section(file: &Path, s: &FitSection, problems: &mut Problems) {
     }
     for (key, value) in [("initial_design", s.initial_design), ("batch", s.batch)] {
         match value {
-            Some(_) if s.solver != SolverKind::Surrogate => problems.at(
-                format!("fit.{key}"),
-                "only for solver = \"surrogate\"",
-            ),
+            Some(_) if s.solver != SolverKind::Surrogate => {
+                problems.at(format!("fit.{key}"), "only for solver = \"surrogate\"")
+            }
             Some(0) => problems.at(format!("fit.{key}"), "expected at least 1"),
             Some(n) if n > s.max_evaluations.max(1) => problems.at(
                 format!("fit.{key}"),
@@ -515,7 +520,9 @@ fn check_parameters(
         if !bounds_ok {
             problems.at(
                 format!("{key}.bounds"),
-                format!("[{low}, {high}] is empty or not finite; expected [low, high] with low < high"),
+                format!(
+                    "[{low}, {high}] is empty or not finite; expected [low, high] with low < high"
+                ),
             );
             complete = false;
         } else if !(p.initial.is_finite() && p.initial >= low && p.initial <= high) {
@@ -526,14 +533,20 @@ fn check_parameters(
             complete = false;
         }
         if raw.parameters[..i].iter().any(|q| q.path == p.path) {
-            problems.at(format!("{key}.path"), format!("{:?} is given twice", p.path));
+            problems.at(
+                format!("{key}.path"),
+                format!("{:?} is given twice", p.path),
+            );
             complete = false;
         }
         let prior = match (p.prior.as_deref(), p.prior_mean, p.prior_sd) {
             (None | Some("uniform"), None, None) => Some(Prior::Uniform),
             (Some("log-uniform"), None, None) => {
                 if bounds_ok && low <= 0.0 {
-                    problems.at(format!("{key}.prior"), format!("\"log-uniform\" needs positive bounds, got [{low}, {high}]"));
+                    problems.at(
+                        format!("{key}.prior"),
+                        format!("\"log-uniform\" needs positive bounds, got [{low}, {high}]"),
+                    );
                     None
                 } else {
                     Some(Prior::LogUniform)
@@ -548,19 +561,31 @@ fn check_parameters(
                 }
             }
             (Some("normal"), _, _) => {
-                problems.at(format!("{key}.prior"), "\"normal\" needs prior_mean and prior_sd");
+                problems.at(
+                    format!("{key}.prior"),
+                    "\"normal\" needs prior_mean and prior_sd",
+                );
                 None
             }
             (Some(name @ ("uniform" | "log-uniform")), _, _) => {
-                problems.at(format!("{key}.prior"), format!("{name:?} takes no prior_mean or prior_sd (they belong to \"normal\")"));
+                problems.at(
+                    format!("{key}.prior"),
+                    format!("{name:?} takes no prior_mean or prior_sd (they belong to \"normal\")"),
+                );
                 None
             }
             (None, _, _) => {
-                problems.at(format!("{key}.prior"), "prior_mean and prior_sd belong to prior = \"normal\"; give it");
+                problems.at(
+                    format!("{key}.prior"),
+                    "prior_mean and prior_sd belong to prior = \"normal\"; give it",
+                );
                 None
             }
             (Some(other), _, _) => {
-                problems.at(format!("{key}.prior"), format!("unknown prior {other:?}; valid: uniform, log-uniform, normal"));
+                problems.at(
+                    format!("{key}.prior"),
+                    format!("unknown prior {other:?}; valid: uniform, log-uniform, normal"),
+                );
                 None
             }
         };
@@ -595,26 +620,43 @@ fn check_targets(
         let key = format!("target[{i}]");
         let before = problems.list.len();
         if !(t.tolerance.is_finite() && t.tolerance > 0.0) {
-            problems.at(format!("{key}.tolerance"), format!("expected a positive number, got {}", t.tolerance));
+            problems.at(
+                format!("{key}.tolerance"),
+                format!("expected a positive number, got {}", t.tolerance),
+            );
         }
         if !(t.weight.is_finite() && t.weight > 0.0) {
-            problems.at(format!("{key}.weight"), format!("expected a positive number, got {}", t.weight));
+            problems.at(
+                format!("{key}.weight"),
+                format!("expected a positive number, got {}", t.weight),
+            );
         }
-        for (name, v) in [("value", t.value), ("at_least", t.at_least), ("at_most", t.at_most)] {
+        for (name, v) in [
+            ("value", t.value),
+            ("at_least", t.at_least),
+            ("at_most", t.at_most),
+        ] {
             if v.is_some_and(|v| !v.is_finite()) {
                 problems.at(format!("{key}.{name}"), "expected a finite number");
             }
         }
         if let (Some(lo), Some(hi)) = (t.at_least, t.at_most) {
             if lo > hi {
-                problems.at(key.clone(), format!("at_least ({lo}) exceeds at_most ({hi}); nothing can meet both"));
+                problems.at(
+                    key.clone(),
+                    format!("at_least ({lo}) exceeds at_most ({hi}); nothing can meet both"),
+                );
             }
         }
         let bounds = t.at_least.is_some() || t.at_most.is_some();
         let kind = match (t.metric.as_str(), t.value, &t.points) {
             ("cd_eff" | "cd_eff_ratio", None, Some(points)) if !bounds && t.statistic.is_none() => {
-                if points.is_empty() || points.iter().any(|[h, v]| !h.is_finite() || !v.is_finite()) {
-                    problems.at(format!("{key}.points"), "expected a non-empty list of finite [altitude_ft, value] pairs");
+                if points.is_empty() || points.iter().any(|[h, v]| !h.is_finite() || !v.is_finite())
+                {
+                    problems.at(
+                        format!("{key}.points"),
+                        "expected a non-empty list of finite [altitude_ft, value] pairs",
+                    );
                     None
                 } else if twin {
                     problems.at("fit.twin", "twin experiments take scalar targets only");
@@ -637,7 +679,10 @@ fn check_targets(
                     }
                     (None, false) if twin => Some(None),
                     (Some(v), false) => Some(Some(Goal::Value(v))),
-                    (None, true) => Some(Some(Goal::Bounds { at_least: t.at_least, at_most: t.at_most })),
+                    (None, true) => Some(Some(Goal::Bounds {
+                        at_least: t.at_least,
+                        at_most: t.at_most,
+                    })),
                     _ => {
                         problems.at(key.clone(), format!("metric {name:?} needs `value = ...` (reached within `tolerance`) or bounds `at_least`/`at_most`, one or the other"));
                         None
@@ -650,7 +695,11 @@ fn check_targets(
                         if !metrics.contains(&metric) {
                             metrics.push(metric);
                         }
-                        Some(TargetKind::Scalar { metric, statistic, goal })
+                        Some(TargetKind::Scalar {
+                            metric,
+                            statistic,
+                            goal,
+                        })
                     }
                     _ => None,
                 }
@@ -662,8 +711,16 @@ fn check_targets(
         };
         match kind {
             Some(kind) if problems.list.len() == before => {
-                let target = Target { kind, tolerance: t.tolerance, weight: t.weight };
-                if let Some(twice) = target.columns().iter().find(|c| targets.iter().any(|o: &Target| o.columns().contains(c))) {
+                let target = Target {
+                    kind,
+                    tolerance: t.tolerance,
+                    weight: t.weight,
+                };
+                if let Some(twice) = target
+                    .columns()
+                    .iter()
+                    .find(|c| targets.iter().any(|o: &Target| o.columns().contains(c)))
+                {
                     problems.at(key.clone(), format!("{twice} is already a target; give one target per metric and statistic (a range takes both at_least and at_most)"));
                     complete = false;
                 } else {
@@ -688,20 +745,36 @@ fn check_overrides(
     let mut overrides = Vec::new();
     for (path, value) in table {
         let Some(leaf) = paths::get(base, path) else {
-            problems.at(key, format!("{path:?} is not a path of the case; nearest valid paths: {}", paths::nearest(base, path, 5).join(", ")));
+            problems.at(
+                key,
+                format!(
+                    "{path:?} is not a path of the case; nearest valid paths: {}",
+                    paths::nearest(base, path, 5).join(", ")
+                ),
+            );
             continue;
         };
         let value = match (leaf, value) {
             (Value::Float(_), Value::Integer(v)) => Value::Float(*v as f64),
             (l, v) if std::mem::discriminant(l) == std::mem::discriminant(v) => v.clone(),
             (l, v) => {
-                problems.at(format!("{key}.{path}"), format!("expected a {} like the case's, got {}", l.type_str(), v.type_str()));
+                problems.at(
+                    format!("{key}.{path}"),
+                    format!(
+                        "expected a {} like the case's, got {}",
+                        l.type_str(),
+                        v.type_str()
+                    ),
+                );
                 continue;
             }
         };
         if let Value::Float(f) = value {
             if !f.is_finite() {
-                problems.at(format!("{key}.{path}"), format!("expected a finite number, got {f}"));
+                problems.at(
+                    format!("{key}.{path}"),
+                    format!("expected a finite number, got {f}"),
+                );
                 continue;
             }
         }
@@ -761,13 +834,22 @@ fn check_twin(
                 complete = false;
             }
             Some(v) if !(v >= p.low && v <= p.high) => {
-                problems.at(format!("fit.twin.{}", p.path), format!("the true value {v} lies outside the parameter's bounds [{}, {}]", p.low, p.high));
+                problems.at(
+                    format!("fit.twin.{}", p.path),
+                    format!(
+                        "the true value {v} lies outside the parameter's bounds [{}, {}]",
+                        p.low, p.high
+                    ),
+                );
                 complete = false;
             }
             Some(v) => values.push(v),
         }
     }
-    for extra in table.keys().filter(|k| !parameters.iter().any(|p| &p.path == *k)) {
+    for extra in table
+        .keys()
+        .filter(|k| !parameters.iter().any(|p| &p.path == *k))
+    {
         problems.at("fit.twin", format!("{extra:?} is not a tuned parameter"));
         complete = false;
     }
@@ -783,17 +865,25 @@ fn check_posterior(
 ) -> Option<PosteriorSettings> {
     let spec = raw.posterior.clone().unwrap_or_default();
     let d = raw.parameters.len().max(1);
-    let walkers = spec.walkers.unwrap_or_else(|| (2 * (d + 1)).max(16).next_multiple_of(2));
+    let walkers = spec
+        .walkers
+        .unwrap_or_else(|| (2 * (d + 1)).max(16).next_multiple_of(2));
     if walkers % 2 != 0 || walkers < 2 * (d + 1) || walkers > MAX_WALKERS {
         problems.at("posterior.walkers", format!("{walkers}: expected an even number from 2 (d + 1) = {} to {MAX_WALKERS} (the ensemble moves half its walkers against the other half)", 2 * (d + 1)));
     }
     let draws = spec.draws.unwrap_or(4_000);
     if !(MIN_DRAWS..=MAX_DRAWS).contains(&draws) {
-        problems.at("posterior.draws", format!("{draws}: expected {MIN_DRAWS} to {MAX_DRAWS} draws kept after burn-in"));
+        problems.at(
+            "posterior.draws",
+            format!("{draws}: expected {MIN_DRAWS} to {MAX_DRAWS} draws kept after burn-in"),
+        );
     }
     let burn_in = spec.burn_in.unwrap_or(1_000);
     if burn_in > MAX_DRAWS {
-        problems.at("posterior.burn_in", format!("{burn_in}: at most {MAX_DRAWS} steps"));
+        problems.at(
+            "posterior.burn_in",
+            format!("{burn_in}: at most {MAX_DRAWS} steps"),
+        );
     }
     let check_draws = spec.check_draws.unwrap_or(MIN_CHECK_DRAWS);
     if check_draws < MIN_CHECK_DRAWS || check_draws > draws {
@@ -801,7 +891,10 @@ fn check_posterior(
     }
     let refine_points = spec.refine_points.unwrap_or(2 * d + 2);
     if refine_points == 0 && spec.refine_rounds.is_some_and(|r| r > 0) {
-        problems.at("posterior.refine_points", "expected at least 1 evaluation per round of refinement");
+        problems.at(
+            "posterior.refine_points",
+            "expected at least 1 evaluation per round of refinement",
+        );
     }
     let surrogate_points = spec.surrogate_points.unwrap_or(400);
     if surrogate_points < 2 * (d + 1) || surrogate_points > 5_000 {
@@ -810,11 +903,23 @@ fn check_posterior(
     let columns: Vec<String> = targets.iter().flatten().flat_map(Target::columns).collect();
     for (i, name) in spec.leave_out.iter().enumerate() {
         if targets.is_some() && !columns.contains(name) {
-            problems.at(format!("posterior.leave_out[{i}]"), format!("{name:?} is not a target column; valid: {}", columns.join(", ")));
+            problems.at(
+                format!("posterior.leave_out[{i}]"),
+                format!(
+                    "{name:?} is not a target column; valid: {}",
+                    columns.join(", ")
+                ),
+            );
         }
     }
-    if targets.is_some() && !columns.is_empty() && columns.iter().all(|c| spec.leave_out.contains(c)) {
-        problems.at("posterior.leave_out", "leaves every target out: the likelihood would be flat");
+    if targets.is_some()
+        && !columns.is_empty()
+        && columns.iter().all(|c| spec.leave_out.contains(c))
+    {
+        problems.at(
+            "posterior.leave_out",
+            "leaves every target out: the likelihood would be flat",
+        );
     }
     parameters.as_ref()?;
     Some(PosteriorSettings {
@@ -837,7 +942,6 @@ fn check_candidates(
     targets: &Option<Vec<Target>>,
     problems: &mut Problems,
 ) -> Vec<Candidate> {
-    let tuned = tuned_paths(raw);
     let mut out: Vec<Candidate> = Vec::new();
     let target_columns: Vec<String> = targets.iter().flatten().flat_map(Target::columns).collect();
     for (i, c) in raw.candidates.iter().enumerate() {
@@ -852,7 +956,10 @@ fn check_candidates(
         let statistic = c.statistic.unwrap_or_default();
         let metric = check_metric(problems, &key, &c.metric, statistic, model);
         if c.scenario.is_some() && statistic == Statistic::Pooled {
-            problems.at(format!("{key}.statistic"), "\"pooled\" pools the calibration's scenarios");
+            problems.at(
+                format!("{key}.statistic"),
+                "\"pooled\" pools the calibration's scenarios",
+            );
         }
         let name = match (&c.name, &c.scenario, metric) {
             (Some(n), _, _) => n.clone(),
@@ -864,18 +971,33 @@ fn check_candidates(
             (None, None, None) => String::new(),
         };
         if !name.is_empty() {
-            let plain = name.chars().all(|ch| ch.is_ascii_alphanumeric() || "_-.".contains(ch));
+            let plain = name
+                .chars()
+                .all(|ch| ch.is_ascii_alphanumeric() || "_-.".contains(ch));
             if !plain {
-                problems.at(format!("{key}.name"), format!("{name:?}: expected letters, digits, '_', '-' or '.'"));
+                problems.at(
+                    format!("{key}.name"),
+                    format!("{name:?}: expected letters, digits, '_', '-' or '.'"),
+                );
             } else if target_columns.contains(&name) {
-                problems.at(format!("{key}"), format!("{name:?} is already a target (a candidate is an observation not yet used)"));
-            } else if out.iter().any(|o| o.name == name) || raw.parameters.iter().any(|p| p.path == name) || ["evaluation", "cost", "status", "error", "phase"].contains(&name.as_str()) {
+                problems.at(
+                    format!("{key}"),
+                    format!(
+                        "{name:?} is already a target (a candidate is an observation not yet used)"
+                    ),
+                );
+            } else if out.iter().any(|o| o.name == name)
+                || raw.parameters.iter().any(|p| p.path == name)
+                || ["evaluation", "cost", "status", "error", "phase"].contains(&name.as_str())
+            {
                 problems.at(format!("{key}.name"), format!("{name:?} names another column of evaluations.parquet; give each candidate its own name"));
             }
         }
         let (own_case, own_overrides) = match (&c.scenario, base) {
             (Some(table), Some(base)) => {
-                let overrides = check_overrides(&format!("{key}.scenario"), table, base, &tuned, problems);
+                // An experiment of its own may fix a tuned parameter (a known release spin).
+                let overrides =
+                    check_overrides(&format!("{key}.scenario"), table, base, &[], problems);
                 let mut case = base.clone();
                 for (path, value) in &overrides {
                     paths::set(&mut case, path, value.clone());
@@ -885,7 +1007,14 @@ fn check_candidates(
             _ => (None, Vec::new()),
         };
         if let (Some(metric), true) = (metric, problems.list.len() == before) {
-            out.push(Candidate { name, metric, statistic, tolerance: c.tolerance, own_case, own_overrides });
+            out.push(Candidate {
+                name,
+                metric,
+                statistic,
+                tolerance: c.tolerance,
+                own_case,
+                own_overrides,
+            });
         }
     }
     out

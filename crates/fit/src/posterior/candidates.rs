@@ -77,7 +77,11 @@ pub fn rank(
     let loose: Vec<usize> = (0..d)
         .filter(|&i| parameters[i].identified == "loose")
         .collect();
-    let judged: Vec<usize> = if loose.is_empty() { (0..d).collect() } else { loose.clone() };
+    let judged: Vec<usize> = if loose.is_empty() {
+        (0..d).collect()
+    } else {
+        loose.clone()
+    };
     let names: Vec<String> = problem.candidates.iter().map(|c| c.0.clone()).collect();
     let cv = models.observation_reports(&names)?;
     let mut out = Vec::new();
@@ -130,7 +134,11 @@ pub fn rank(
             }),
         });
     }
-    out.sort_by(|a, b| a.mean_ratio_over_loose.total_cmp(&b.mean_ratio_over_loose).then(a.name.cmp(&b.name)));
+    out.sort_by(|a, b| {
+        a.mean_ratio_over_loose
+            .total_cmp(&b.mean_ratio_over_loose)
+            .then(a.name.cmp(&b.name))
+    });
     for (i, c) in out.iter_mut().enumerate() {
         c.rank = i + 1;
     }
@@ -140,6 +148,11 @@ pub fn rank(
 fn weighted_sd(points: &[&Vec<f64>], i: usize, w: &[f64]) -> f64 {
     let total: f64 = w.iter().sum();
     let mean = points.iter().zip(w).map(|(p, w)| p[i] * w).sum::<f64>() / total;
-    let var = points.iter().zip(w).map(|(p, w)| w * (p[i] - mean).powi(2)).sum::<f64>() / total;
+    let var = points
+        .iter()
+        .zip(w)
+        .map(|(p, w)| w * (p[i] - mean).powi(2))
+        .sum::<f64>()
+        / total;
     var.sqrt()
 }

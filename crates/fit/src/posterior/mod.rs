@@ -219,7 +219,9 @@ impl Density<'_> {
             .map(|x| {
                 x.iter()
                     .enumerate()
-                    .map(|(i, v)| self.problem.priors[i].log_density(*v, space.low[i], space.high[i]))
+                    .map(|(i, v)| {
+                        self.problem.priors[i].log_density(*v, space.low[i], space.high[i])
+                    })
                     .sum()
             })
             .collect();
@@ -229,7 +231,10 @@ impl Density<'_> {
         if units.is_empty() {
             return out;
         }
-        let (Ok(means), Ok(feasible)) = (self.models.predict_means(&units), self.models.feasibility(&units)) else {
+        let (Ok(means), Ok(feasible)) = (
+            self.models.predict_values(&units),
+            self.models.feasibility(&units),
+        ) else {
             return out;
         };
         for (n, &i) in inside.iter().enumerate() {
@@ -272,28 +277,77 @@ pub fn run_on(
         }
         bar.println(line);
     };
-    let mut models = TargetModels::fit(&objective.evaluations(), &space, &rules, &options, &LengthScales::default(), Tuning::Search).map_err(internal)?;
+    let tolerances: Vec<f64> = problem.candidates.iter().map(|c| c.1).collect();
+    let fit = |scales: &LengthScales| {
+        TargetModels::fit_with_tolerances(
+            &objective.evaluations(),
+            &space,
+            &rules,
+            &tolerances,
+            &options,
+            scales,
+            Tuning::Search,
+        )
+        .map_err(internal)
+    };
+    let mut models = fit(&LengthScales::default())?;
     let search_evaluations = objective.len();
     let short = (s.burn_in / 2).clamp(100, 500);
     for round in 0..s.refine_rounds {
-        let density = Density { models: &models, problem };
+        let density = Density {
+            models: &models,
+            problem,
+        };
         let walkers = start_walkers(&density, problem, &space, s.walkers, s.seed, round as u64)?;
-        let chains = sampler::sample(&|xs| density.log_density(xs), walkers, short, short, stream(s.seed, 10 + round as u64));
+        let chains = sampler::sample(
+            &|xs| density.log_density(xs),
+            walkers,
+            short,
+            short,
+            stream(s.seed, 10 + round as u64),
+        );
         let flat: Vec<Vec<f64>> = chains.points.iter().flatten().cloned().collect();
         let lp: Vec<f64> = chains.log_density.iter().flatten().copied().collect();
-        let points = spread_over(&flat, &lp, &objective.evaluations(), &space, s.refine_points);
-        say(format!("posterior: refinement round {} of {}: {} real evaluations where the draws are", round + 1, s.refine_rounds, points.len()));
-        objective.evaluations_at(&points).map_err(|stop| Error::Internal(format!("posterior refinement stopped: {stop}")))?;
-        models = TargetModels::fit(&objective.evaluations(), &space, &rules, &options, &models.length_scales(), Tuning::Search).map_err(internal)?;
+        let points = spread_over(
+            &flat,
+            &lp,
+            &objective.evaluations(),
+            &space,
+            s.refine_points,
+        );
+        say(format!(
+            "posterior: refinement round {} of {}: {} real evaluations where the draws are",
+            round + 1,
+            s.refine_rounds,
+            points.len()
+        ));
+        objective
+            .evaluations_at(&points)
+            .map_err(|stop| Error::Internal(format!("posterior refinement stopped: {stop}")))?;
+        models = fit(&models.length_scales())?;
     }
     let refinement_evaluations = objective.len() - search_evaluations;
-    let density = Density { models: &models, problem };
+    let density = Density {
+        models: &models,
+        problem,
+    };
     let kept = s.draws.div_ceil(s.walkers);
     let walkers = start_walkers(&density, problem, &space, s.walkers, s.seed, 1_000)?;
-    say(format!("posterior: {} walkers, {} burn-in and {kept} kept steps on the surrogates", s.walkers, s.burn_in));
-    let chains = sampler::sample(&|xs| density.log_density(xs), walkers, s.burn_in, kept, stream(s.seed, 2_000));
+    say(format!(
+        "posterior: {} walkers, {} burn-in and {kept} kept steps on the surrogates",
+        s.walkers, s.burn_in
+    ));
+    let chains = sampler::sample(
+        &|xs| density.log_density(xs),
+        walkers,
+        s.burn_in,
+        kept,
+        stream(s.seed, 2_000),
+    );
     let draws = Draws {
-        chain: (0..s.walkers).flat_map(|w| std::iter::repeat_n(w, kept)).collect(),
+        chain: (0..s.walkers)
+            .flat_map(|w| std::iter::repeat_n(w, kept))
+            .collect(),
         step: (0..s.walkers).flat_map(|_| 0..kept).collect(),
         params: chains.points.iter().flatten().cloned().collect(),
     };
@@ -305,12 +359,41 @@ pub fn run_on(
     let surrogates = models.target_reports(&columns).map_err(internal)?;
     // The check: draws spread evenly through a seeded shuffle, re-run for real.
     let check = check_points(&draws, s.check_draws, s.seed);
-    say(format!("posterior: {} draws re-run through the real model", check.len()));
-    let real = objective.evaluations_at(&check).map_err(|stop| Error::Internal(format!("posterior check stopped: {stop}")))?;
-    let real_check = compare(&models, problem, &rules, &columns, &check, &real, &mut warnings)?;
-    let loose: Vec<String> = parameters.iter().filter(|p| p.identified == "loose").map(|p| p.path.clone()).collect();
-    let fixed: Vec<String> = parameters.iter().filter(|p| p.identified == "fixed").map(|p| p.path.clone()).collect();
-    let candidates = candidates::rank(&models, problem, &draws, &parameters, &real_check, stream(s.seed, 3_000)).map_err(internal)?;
+    say(format!(
+        "posterior: {} draws re-run through the real model",
+        check.len()
+    ));
+    let real = objective
+        .evaluations_at(&check)
+        .map_err(|stop| Error::Internal(format!("posterior check stopped: {stop}")))?;
+    let real_check = compare(
+        &models,
+        problem,
+        &rules,
+        &columns,
+        &check,
+        &real,
+        &mut warnings,
+    )?;
+    let loose: Vec<String> = parameters
+        .iter()
+        .filter(|p| p.identified == "loose")
+        .map(|p| p.path.clone())
+        .collect();
+    let fixed: Vec<String> = parameters
+        .iter()
+        .filter(|p| p.identified == "fixed")
+        .map(|p| p.path.clone())
+        .collect();
+    let candidates = candidates::rank(
+        &models,
+        problem,
+        &draws,
+        &parameters,
+        &real_check,
+        stream(s.seed, 3_000),
+    )
+    .map_err(internal)?;
     for w in candidates.iter().flat_map(|c| c.warning.clone()) {
         warnings.push(w);
     }
@@ -365,13 +448,20 @@ fn start_walkers(
         })
         .collect();
     let lp = density.log_density(&candidates);
-    let top = lp.iter().copied().filter(|v| v.is_finite()).fold(f64::NEG_INFINITY, f64::max);
+    let top = lp
+        .iter()
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(f64::NEG_INFINITY, f64::max);
     if !top.is_finite() {
         return Err(Error::Internal(
             "posterior: no prior draw has a finite posterior density on the surrogates (every region predicted to fail?)".into(),
         ));
     }
-    let weights: Vec<f64> = lp.iter().map(|v| if v.is_finite() { (v - top).exp() } else { 0.0 }).collect();
+    let weights: Vec<f64> = lp
+        .iter()
+        .map(|v| if v.is_finite() { (v - top).exp() } else { 0.0 })
+        .collect();
     let total: f64 = weights.iter().sum();
     // Systematic resampling without repeats: walk the cumulative weights at even steps.
     let mut chosen: Vec<usize> = Vec::with_capacity(walkers);
@@ -422,7 +512,9 @@ fn spread_over(
     let units: Vec<Vec<f64>> = pool.iter().map(|&i| space.to_unit(&draws[i])).collect();
     let mut taken: Vec<Vec<f64>> = evals.iter().map(|e| space.to_unit(&e.params)).collect();
     let mut out = Vec::new();
-    if let Some(best) = (0..pool.len()).max_by(|&a, &b| lp[pool[a]].total_cmp(&lp[pool[b]]).then(b.cmp(&a))) {
+    if let Some(best) =
+        (0..pool.len()).max_by(|&a, &b| lp[pool[a]].total_cmp(&lp[pool[b]]).then(b.cmp(&a)))
+    {
         if taken.iter().all(|t| distance2(t, &units[best]) > 1e-12) {
             taken.push(units[best].clone());
             out.push(draws[pool[best]].clone());
@@ -430,7 +522,12 @@ fn spread_over(
     }
     let mut nearest: Vec<f64> = units
         .iter()
-        .map(|u| taken.iter().map(|t| distance2(u, t)).fold(f64::INFINITY, f64::min))
+        .map(|u| {
+            taken
+                .iter()
+                .map(|t| distance2(u, t))
+                .fold(f64::INFINITY, f64::min)
+        })
         .collect();
     while out.len() < count {
         let Some(far) = (0..pool.len())
@@ -484,9 +581,18 @@ fn describe(
             r_hat: sampler::split_r_hat(&series),
         });
     }
-    let max_tau = parameters.iter().filter_map(|p| p.autocorrelation_time).fold(None, |m: Option<f64>, t| Some(m.map_or(t, |m| m.max(t))));
-    let min_ess = parameters.iter().filter_map(|p| p.effective_sample_size).fold(None, |m: Option<f64>, t| Some(m.map_or(t, |m| m.min(t))));
-    let max_r = parameters.iter().filter_map(|p| p.r_hat).fold(None, |m: Option<f64>, t| Some(m.map_or(t, |m| m.max(t))));
+    let max_tau = parameters
+        .iter()
+        .filter_map(|p| p.autocorrelation_time)
+        .fold(None, |m: Option<f64>, t| Some(m.map_or(t, |m| m.max(t))));
+    let min_ess = parameters
+        .iter()
+        .filter_map(|p| p.effective_sample_size)
+        .fold(None, |m: Option<f64>, t| Some(m.map_or(t, |m| m.min(t))));
+    let max_r = parameters
+        .iter()
+        .filter_map(|p| p.r_hat)
+        .fold(None, |m: Option<f64>, t| Some(m.map_or(t, |m| m.max(t))));
     if let Some(tau) = max_tau {
         if (kept as f64) < CHAIN_AUTOCORRELATION_TIMES * tau {
             warnings.push(format!("the chains are {kept} steps long, under {CHAIN_AUTOCORRELATION_TIMES} autocorrelation times ({tau:.0} steps): the quantiles are rough; raise [posterior] draws"));
@@ -539,11 +645,14 @@ fn compare(
     let space = &models.space;
     let ran: Vec<usize> = (0..real.len()).filter(|&i| real[i].is_ok()).collect();
     let units: Vec<Vec<f64>> = ran.iter().map(|&i| space.to_unit(&points[i])).collect();
-    let predicted = models.predict_means(&units).map_err(internal)?;
+    let predicted = models.predict_values(&units).map_err(internal)?;
     let mut column_checks = Vec::new();
     for (j, column) in columns.iter().enumerate() {
         let p: Vec<f64> = predicted.iter().map(|v| v[j]).collect();
-        let a: Vec<f64> = ran.iter().map(|&i| real[i].achieved[j].unwrap_or(f64::NAN)).collect();
+        let a: Vec<f64> = ran
+            .iter()
+            .map(|&i| real[i].achieved[j].unwrap_or(f64::NAN))
+            .collect();
         let e = PredictionError::between(&p, &a);
         let over = e.rmse / rules[j].tolerance;
         if problem.used[j] && over > LARGE_ERROR_OVER_TOLERANCE {
@@ -559,7 +668,9 @@ fn compare(
     }
     let mut candidate_checks = Vec::new();
     for (c, (name, tolerance)) in problem.candidates.iter().enumerate() {
-        let Some(pred) = models.predict_observation(c, &units).map_err(internal)? else { continue };
+        let Some(pred) = models.predict_observation(c, &units).map_err(internal)? else {
+            continue;
+        };
         let pairs: Vec<(f64, f64)> = pred
             .iter()
             .zip(&ran)
@@ -580,19 +691,34 @@ fn compare(
         warnings.push(format!("{failed} of {} checked draws failed on the real model (the feasibility surrogate missed them): the posterior reaches into a region where the runs fail", real.len()));
     }
     let used_cost = |values: &[f64]| -> f64 {
-        values.iter().zip(rules).zip(&problem.used).filter(|(_, u)| **u).map(|((v, r), _)| r.residual(*v).powi(2)).sum()
+        values
+            .iter()
+            .zip(rules)
+            .zip(&problem.used)
+            .filter(|(_, u)| **u)
+            .map(|((v, r), _)| r.residual(*v).powi(2))
+            .sum()
     };
     let meet_targets = ran
         .iter()
         .filter(|&&i| {
-            real[i].achieved.iter().zip(rules).zip(&problem.used).all(|((a, r), u)| !*u || a.is_some_and(|a| r.met(a)))
+            real[i]
+                .achieved
+                .iter()
+                .zip(rules)
+                .zip(&problem.used)
+                .all(|((a, r), u)| !*u || a.is_some_and(|a| r.met(a)))
         })
         .count();
     let ll_errors: Vec<f64> = ran
         .iter()
         .zip(&predicted)
         .map(|(&i, p)| {
-            let a: Vec<f64> = real[i].achieved.iter().map(|v| v.unwrap_or(f64::NAN)).collect();
+            let a: Vec<f64> = real[i]
+                .achieved
+                .iter()
+                .map(|v| v.unwrap_or(f64::NAN))
+                .collect();
             0.5 * (used_cost(&a) - used_cost(p)).abs()
         })
         .collect();
@@ -602,6 +728,7 @@ fn compare(
         meet_targets,
         columns: column_checks,
         candidates: candidate_checks,
-        mean_abs_log_likelihood_error: ll_errors.iter().sum::<f64>() / ll_errors.len().max(1) as f64,
+        mean_abs_log_likelihood_error: ll_errors.iter().sum::<f64>()
+            / ll_errors.len().max(1) as f64,
     })
 }

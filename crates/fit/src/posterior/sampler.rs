@@ -62,8 +62,7 @@ pub fn sample(
             let mut stretches = Vec::with_capacity(half);
             let mut uniforms = Vec::with_capacity(half);
             for k in movers.clone() {
-                let mut rng =
-                    DesignRng::for_stream(seed, SAMPLER_DOMAIN, (step * w + k) as u64);
+                let mut rng = DesignRng::for_stream(seed, SAMPLER_DOMAIN, (step * w + k) as u64);
                 let j = others.start + rng.below_usize(others.len());
                 // Inverse CDF of g(z) ~ 1/sqrt(z) on [1/a, a].
                 let z = ((STRETCH - 1.0) * rng.unit_f64() + 1.0).powi(2) / STRETCH;
@@ -155,7 +154,10 @@ pub fn split_r_hat(series: &[Vec<f64>]) -> Option<f64> {
         .flat_map(|s| [&s[..n], &s[n..2 * n]])
         .collect();
     let m = halves.len() as f64;
-    let means: Vec<f64> = halves.iter().map(|h| h.iter().sum::<f64>() / n as f64).collect();
+    let means: Vec<f64> = halves
+        .iter()
+        .map(|h| h.iter().sum::<f64>() / n as f64)
+        .collect();
     let grand = means.iter().sum::<f64>() / m;
     let between = n as f64 / (m - 1.0) * means.iter().map(|x| (x - grand).powi(2)).sum::<f64>();
     let within = halves
@@ -210,11 +212,18 @@ mod tests {
         let all: Vec<&Vec<f64>> = chains.points.iter().flatten().collect();
         let n = all.len() as f64;
         let d = all[0].len();
-        let mean: Vec<f64> = (0..d).map(|i| all.iter().map(|p| p[i]).sum::<f64>() / n).collect();
+        let mean: Vec<f64> = (0..d)
+            .map(|i| all.iter().map(|p| p[i]).sum::<f64>() / n)
+            .collect();
         let cov = (0..d)
             .map(|i| {
                 (0..d)
-                    .map(|j| all.iter().map(|p| (p[i] - mean[i]) * (p[j] - mean[j])).sum::<f64>() / n)
+                    .map(|j| {
+                        all.iter()
+                            .map(|p| (p[i] - mean[i]) * (p[j] - mean[j]))
+                            .sum::<f64>()
+                            / n
+                    })
                     .collect()
             })
             .collect();
@@ -251,12 +260,25 @@ mod tests {
             let sd = cov[i][i].sqrt();
             // 64,000 correlated draws, autocorrelation time about 40 steps: about 1,600
             // effective draws, so the mean's standard error is sd / 40; allow 5 of them.
-            assert!((m[i] - mean[i]).abs() < 5.0 * sd / 40.0, "mean {i}: {} vs {}", m[i], mean[i]);
-            assert!((c[i][i].sqrt() / sd - 1.0).abs() < 0.1, "sd {i}: {} vs {sd}", c[i][i].sqrt());
+            assert!(
+                (m[i] - mean[i]).abs() < 5.0 * sd / 40.0,
+                "mean {i}: {} vs {}",
+                m[i],
+                mean[i]
+            );
+            assert!(
+                (c[i][i].sqrt() / sd - 1.0).abs() < 0.1,
+                "sd {i}: {} vs {sd}",
+                c[i][i].sqrt()
+            );
         }
         let rho = c[0][1] / (c[0][0] * c[1][1]).sqrt();
         assert!((rho - 0.9).abs() < 0.03, "correlation {rho}");
-        assert!(chains.acceptance > 0.2 && chains.acceptance < 0.8, "{}", chains.acceptance);
+        assert!(
+            chains.acceptance > 0.2 && chains.acceptance < 0.8,
+            "{}",
+            chains.acceptance
+        );
         for i in 0..3 {
             let series = coordinate(&chains, i);
             let tau = autocorrelation_time(&series).unwrap();
@@ -273,7 +295,11 @@ mod tests {
             xs.iter()
                 .map(|x| {
                     let inside = (0.0..=2.0).contains(&x[0]) && (10.0..=11.0).contains(&x[1]);
-                    if inside { 0.0 } else { f64::NEG_INFINITY }
+                    if inside {
+                        0.0
+                    } else {
+                        f64::NEG_INFINITY
+                    }
                 })
                 .collect()
         };
@@ -283,16 +309,29 @@ mod tests {
             .collect();
         let chains = sample(&density, walkers, 500, 3_000, 5);
         let (m, c) = moments(&chains);
-        assert!((m[0] - 1.0).abs() < 0.05 && (m[1] - 10.5).abs() < 0.025, "{m:?}");
+        assert!(
+            (m[0] - 1.0).abs() < 0.05 && (m[1] - 10.5).abs() < 0.025,
+            "{m:?}"
+        );
         assert!((c[0][0] / (4.0 / 12.0) - 1.0).abs() < 0.08, "{}", c[0][0]);
         assert!((c[1][1] / (1.0 / 12.0) - 1.0).abs() < 0.08, "{}", c[1][1]);
-        assert!(chains.points.iter().flatten().all(|p| (0.0..=2.0).contains(&p[0])));
+        assert!(chains
+            .points
+            .iter()
+            .flatten()
+            .all(|p| (0.0..=2.0).contains(&p[0])));
     }
 
     #[test]
     fn the_same_seed_gives_the_same_draws_and_another_seed_others() {
-        let density = |xs: &[Vec<f64>]| -> Vec<f64> { xs.iter().map(|x| -0.5 * x[0] * x[0] - 0.5 * x[1] * x[1]).collect() };
-        let walkers: Vec<Vec<f64>> = (0..8).map(|k| vec![k as f64 * 0.1, -(k as f64) * 0.1]).collect();
+        let density = |xs: &[Vec<f64>]| -> Vec<f64> {
+            xs.iter()
+                .map(|x| -0.5 * x[0] * x[0] - 0.5 * x[1] * x[1])
+                .collect()
+        };
+        let walkers: Vec<Vec<f64>> = (0..8)
+            .map(|k| vec![k as f64 * 0.1, -(k as f64) * 0.1])
+            .collect();
         let a = sample(&density, walkers.clone(), 10, 50, 1);
         let b = sample(&density, walkers.clone(), 10, 50, 1);
         let c = sample(&density, walkers, 10, 50, 2);

@@ -116,7 +116,9 @@ pub fn mean_sd(values: &[f64]) -> (f64, f64) {
 /// The Pearson correlation matrix of `draws` (`[draw][parameter]`).
 pub fn correlations(paths: &[String], draws: &[Vec<f64>]) -> Correlations {
     let d = paths.len();
-    let columns: Vec<Vec<f64>> = (0..d).map(|i| draws.iter().map(|x| x[i]).collect()).collect();
+    let columns: Vec<Vec<f64>> = (0..d)
+        .map(|i| draws.iter().map(|x| x[i]).collect())
+        .collect();
     let stats: Vec<(f64, f64)> = columns.iter().map(|c| mean_sd(c)).collect();
     let n = draws.len() as f64;
     let matrix = (0..d)
@@ -186,7 +188,12 @@ pub fn trade_offs(c: &Correlations) -> Vec<TradeOff> {
 /// The plain table printed at the end and kept in `fit.json`: one line per parameter, then
 /// the trade-offs, in words.
 pub fn table(parameters: &[ParameterPosterior], trade: &[TradeOff]) -> Vec<String> {
-    let width = parameters.iter().map(|p| p.path.len()).max().unwrap_or(9).max(9);
+    let width = parameters
+        .iter()
+        .map(|p| p.path.len())
+        .max()
+        .unwrap_or(9)
+        .max(9);
     let mut lines = vec![format!(
         "{:width$}  {:>12}  {:>12}  {:>25}  {:>8}  {}",
         "parameter", "mean", "sd", "90 % interval", "sd/prior", "the targets"
@@ -234,7 +241,10 @@ mod tests {
         assert!((n / 0.1 - 1.0).abs() < 1e-3, "{n}");
         // A normal cut at its mean: the half-normal's sd, sigma sqrt(1 - 2/pi).
         let h = prior_sd(Prior::Normal { mean: 0.0, sd: 1.0 }, 0.0, 50.0);
-        assert!((h - (1.0 - 2.0 / std::f64::consts::PI).sqrt()).abs() < 1e-3, "{h}");
+        assert!(
+            (h - (1.0 - 2.0 / std::f64::consts::PI).sqrt()).abs() < 1e-3,
+            "{h}"
+        );
     }
 
     #[test]
