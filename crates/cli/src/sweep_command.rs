@@ -75,6 +75,18 @@ enum Command {
         #[arg(long, short)]
         quiet: bool,
     },
+    /// Write DIR/view.html, one self-contained page to review the finished study in DIR in
+    /// a browser (parallel coordinates, scatter, the selected runs, one run up close).
+    View {
+        /// The output folder of a finished study.
+        dir: PathBuf,
+        /// Most runs whose trajectories the page holds for "one run up close".
+        #[arg(long, value_name = "N", default_value_t = report::view::DEFAULT_TRAJECTORY_RUNS)]
+        trajectories: usize,
+        /// Print nothing on success.
+        #[arg(long, short)]
+        quiet: bool,
+    },
 }
 
 #[derive(Debug, clap::Args)]
@@ -109,8 +121,8 @@ struct RunArgs {
     layout: sweep::dataset::LayoutChoice,
 }
 
-const SUBCOMMANDS: [&str; 10] = [
-    "run", "slurm", "params", "validate", "merge", "report", "help", "-h", "--help", "-V",
+const SUBCOMMANDS: [&str; 11] = [
+    "run", "slurm", "params", "validate", "merge", "report", "view", "help", "-h", "--help", "-V",
 ];
 
 /// Runs the CLI with `args` (including the program name) and returns the exit code.
@@ -293,6 +305,20 @@ fn dispatch(command: Command) -> Result<ExitCode> {
                     outcome.figures,
                     outcome.dir.join("report.md").display()
                 );
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::View {
+            dir,
+            trajectories,
+            quiet,
+        } => {
+            let options = report::view::ViewOptions {
+                max_trajectory_runs: trajectories,
+            };
+            let v = report::view::view(&dir, &options)?;
+            if !quiet {
+                outln!("{}", v.summary());
             }
             Ok(ExitCode::SUCCESS)
         }

@@ -24,6 +24,7 @@ pub mod markdown;
 pub mod metrics_figures;
 pub mod plot;
 pub mod tables;
+pub mod view;
 
 use campaign_figures::Entry;
 use files::{write_atomic, Staging};

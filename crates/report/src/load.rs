@@ -182,6 +182,7 @@ impl Finished {
         let Some(&last) = run_ids.iter().max() else {
             return Ok(Vec::new());
         };
+        let wanted: std::collections::BTreeSet<u64> = run_ids.iter().copied().collect();
         let mut selection = vec!["run_id"];
         selection.extend_from_slice(columns);
         let mut out: Vec<(u64, Vec<Vec<f64>>)> = Vec::new();
@@ -202,7 +203,7 @@ impl Finished {
                 })
                 .collect::<Result<_>>()?;
             for (i, id) in id_column.iter().enumerate() {
-                let Some(id) = id.filter(|id| run_ids.contains(id)) else {
+                let Some(id) = id.filter(|id| wanted.contains(id)) else {
                     continue;
                 };
                 let row: Vec<f64> = data.iter().map(|c| c[i]).collect();
