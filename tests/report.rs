@@ -247,6 +247,10 @@ num_resamples = 20
         md.contains("## Sensitivity indices") && md.contains("| y | x1 |"),
         "{md}"
     );
+    // The interactive page is written beside the report and linked from it.
+    assert!(md.contains("](../view.html)"), "{md}");
+    let page = std::fs::read_to_string(tmp.path().join("sobol/view.html")).unwrap();
+    assert!(page.contains("id=\"chutesweep-data\"") && page.contains("\"S1_conf\""));
 
     // A grid: lines through the levels, one per level of the other factor.
     write(

@@ -305,6 +305,7 @@ fn dispatch(command: Command) -> Result<ExitCode> {
                     outcome.figures,
                     outcome.dir.join("report.md").display()
                 );
+                outln!("{}", outcome.view.summary());
             }
             Ok(ExitCode::SUCCESS)
         }

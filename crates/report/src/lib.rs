@@ -12,6 +12,9 @@
 //! - **metrics** (any other study): each metric against each parameter and the sensitivity
 //!   indices ([`metrics_figures`]), from `runs.parquet` alone (plus a few trajectories).
 //!
+//! Either way it also writes `DIR/view.html` ([`view`], also `sweep view DIR`): the page to
+//! explore every run in a browser, linked from report.md.
+//!
 //! One job per file: [`load`] finds a finished study, [`campaign`] reduces, [`tables`] writes
 //! the correlation table, [`plot`] draws, [`markdown`] writes report.md, [`files`] makes
 //! every write atomic. A folder without a finished study is an [`InputError`] (exit 2).
@@ -43,6 +46,8 @@ pub struct ReportOutcome {
     pub kind: ReportKind,
     /// Figures drawn (each as a PNG and an SVG).
     pub figures: usize,
+    /// The interactive page written beside the report (`DIR/view.html`).
+    pub view: view::ViewOutcome,
 }
 
 fn render_all(entries: &[Entry], staging: &Staging) -> Result<()> {
@@ -91,6 +96,7 @@ pub fn report(dir: &Path, with: &[PathBuf]) -> Result<ReportOutcome> {
         folders.push(f);
     }
     let staging = Staging::new(&dir.join("report"))?;
+    let mut campaign_reduced = None;
     let figures = match kind {
         ReportKind::Campaign => {
             let reduced = campaign::reduce(&folders)?;
@@ -113,8 +119,9 @@ pub fn report(dir: &Path, with: &[PathBuf]) -> Result<ReportOutcome> {
             render_all(&entries, &staging)?;
             write_atomic(
                 &staging.dir.join("report.md"),
-                markdown::campaign(&reduced, &entries).as_bytes(),
+                with_view_link(markdown::campaign(&reduced, &entries)).as_bytes(),
             )?;
+            campaign_reduced = Some(reduced);
             entries.len()
         }
         ReportKind::Metrics => {
@@ -131,16 +138,37 @@ pub fn report(dir: &Path, with: &[PathBuf]) -> Result<ReportOutcome> {
             let names = metrics_figures::metric_names(f);
             write_atomic(
                 &staging.dir.join("report.md"),
-                markdown::metrics(f, &names, &failures, &entries).as_bytes(),
+                with_view_link(markdown::metrics(f, &names, &failures, &entries)).as_bytes(),
             )?;
             entries.len()
         }
     };
     let out = staging.finish()?;
+    // The interactive page beside the report, from the same reduction.
+    let page = view::write_view(
+        &folders[0],
+        campaign_reduced.as_ref().map(Ok),
+        &view::ViewOptions::default(),
+    )?;
     drop(locks);
     Ok(ReportOutcome {
         dir: out,
         kind,
         figures,
+        view: page,
     })
+}
+
+/// report.md with a paragraph after its title that points to the study's `view.html`.
+fn with_view_link(markdown: String) -> String {
+    let link = format!(
+        "To explore every run (brush ranges of parameters and metrics, the runs they select, \
+         one run up close), open [`{0}`](../{0}) in a browser: one self-contained page, \
+         written with this report (or alone by `sweep view DIR`), that works offline.\n\n",
+        view::FILE_NAME
+    );
+    match markdown.find("\n\n") {
+        Some(at) => format!("{}{link}{}", &markdown[..at + 2], &markdown[at + 2..]),
+        None => format!("{markdown}\n\n{link}"),
+    }
 }

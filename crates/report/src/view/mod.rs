@@ -216,3 +216,170 @@ pub fn build(
 fn internal(e: serde_json::Error) -> Error {
     Error::Internal(format!("cannot encode the page's data: {e}"))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::data::{columns, PageData, StudyFacts};
+    use super::runs_table::{NamedColumn, RunsTable, Values};
+    use super::trajectories::{Held, HeldRun, Source};
+    use super::*;
+
+    /// A pseudo-random double with all 17 digits (the worst case for the page's size).
+    fn noise(k: u64) -> f64 {
+        (sample::rank(11, k) >> 11) as f64 / (1u64 << 53) as f64 * 1000.0
+    }
+
+    /// A runs table like a 10,000-run Latin hypercube of the coning study: 6 parameters
+    /// (one of them text), 9 metrics (one undefined in a fifth of the runs), the motion, a
+    /// run in fifty failed.
+    fn big_table(n: usize) -> RunsTable {
+        let number = |name: &str, salt: u64, holes: u64| NamedColumn {
+            name: name.to_string(),
+            values: Values::Number(
+                (0..n as u64)
+                    .map(|k| (holes == 0 || k % holes != 0).then(|| noise(k * 31 + salt)))
+                    .collect(),
+            ),
+        };
+        let text = |name: &str, choices: &[&str]| NamedColumn {
+            name: name.to_string(),
+            values: Values::Text(
+                (0..n)
+                    .map(|k| Some(choices[k % choices.len()].to_string()))
+                    .collect(),
+            ),
+        };
+        RunsTable {
+            run_id: (0..n as u64).collect(),
+            status: (0..n)
+                .map(|k| Some(if k % 50 == 0 { "failed" } else { "ok" }.to_string()))
+                .collect(),
+            ok: (0..n).map(|k| k % 50 != 0).collect(),
+            reason: (0..n)
+                .map(|k| (k % 50 == 0).then(|| format!("time limit at {k} s")))
+                .collect(),
+            parameters: (0..5)
+                .map(|p| number(&format!("parachute.p{p}"), p, 0))
+                .chain([text(
+                    "parachute.aero.table",
+                    &["parachutes/tables/a.csv", "parachutes/tables/b.csv"],
+                )])
+                .collect(),
+            metrics: (0..9)
+                .map(|m| {
+                    number(
+                        &format!("metric_{m}_s"),
+                        100 + m,
+                        if m == 0 { 5 } else { 0 },
+                    )
+                })
+                .collect(),
+            motion: Some(text("motion", &["coning", "glide"])),
+        }
+    }
+
+    fn facts() -> StudyFacts {
+        StudyFacts {
+            name: "big".into(),
+            description: "a big study".into(),
+            sampler: "lhs".into(),
+            seed: 1,
+            version: "0".into(),
+            report: "metrics".into(),
+            runs_file: "runs.parquet".into(),
+            folder: "big".into(),
+        }
+    }
+
+    /// The page of `table` with `held` (no sensitivity, no campaign).
+    fn page_bytes(table: &RunsTable, held: &Held) -> usize {
+        let shown = sample::shown_rows(1, &table.run_id, MAX_PAGE_RUNS);
+        let data = PageData {
+            format: data::FORMAT,
+            study: facts(),
+            counts: Counts {
+                runs: table.len(),
+                ok: table.len() - table.failed(),
+                failed: table.failed(),
+                shown: shown.len(),
+                max_shown: MAX_PAGE_RUNS,
+            },
+            run_id: shown.iter().map(|&i| table.run_id[i]).collect(),
+            columns: columns(table, &shown),
+            trajectories: TrajectoryBlock::of(held),
+            sensitivity: None,
+            campaign: None,
+        };
+        page::assemble("big", &encode::script_json(&data).unwrap()).len()
+    }
+
+    fn descent(run_id: u64, n: usize) -> HeldRun {
+        let wave = |k: usize, a: f64| a * (k as f64 * 0.9).sin() + k as f64;
+        HeldRun {
+            run_id,
+            along_wind: true,
+            series: std::array::from_fn(|s| {
+                (0..n).map(|k| wave(k, 10.0 * s as f64 + 1.0)).collect()
+            }),
+        }
+    }
+
+    #[test]
+    fn a_page_of_10000_runs_stays_under_5_mb() {
+        let table = big_table(10_000);
+        let none = Held {
+            source: Source::None,
+            runs: Vec::new(),
+            note: None,
+        };
+        let without = page_bytes(&table, &none);
+        // The trajectories get what the rest leaves of the budget: the budget must leave
+        // them some at this size.
+        assert!(
+            without + 1_000_000 < PAGE_BUDGET_BYTES,
+            "{without} bytes without trajectories"
+        );
+        let budget = MAX_TRAJECTORY_BYTES.min(PAGE_BUDGET_BYTES - without);
+        // Fill that budget with 300-sample descents, as trajectories::gather does.
+        let mut runs = Vec::new();
+        let mut used = 0;
+        for id in 0.. {
+            let run = descent(id, 300);
+            if runs.len() == DEFAULT_TRAJECTORY_RUNS || used + run.page_bytes() > budget {
+                break;
+            }
+            used += run.page_bytes();
+            runs.push(run);
+        }
+        let held = Held {
+            source: Source::Table,
+            runs,
+            note: None,
+        };
+        let with = page_bytes(&table, &held);
+        assert!(with < 5_000_000, "{with} bytes");
+        // A held run costs what gather budgets for it, no more.
+        assert!(
+            with - without <= used,
+            "{} bytes of trajectories, {used} budgeted",
+            with - without
+        );
+    }
+
+    #[test]
+    fn a_bigger_study_shows_a_sample_of_max_page_runs() {
+        let table = big_table(12_000);
+        let shown = sample::shown_rows(1, &table.run_id, MAX_PAGE_RUNS);
+        assert_eq!(shown.len(), MAX_PAGE_RUNS);
+        let cols = columns(&table, &shown);
+        // Ranges and categories come from the whole table, so the page's filter bounds and
+        // its missing count describe every run, not only the sample.
+        let m0 = cols.iter().find(|c| c.name == "metric_0_s").unwrap();
+        assert_eq!(m0.missing, 12_000 / 5);
+        let Values::Number(all) = &table.metrics[0].values else {
+            unreachable!()
+        };
+        let whole = encode::finite_range(all.iter().flatten().copied()).unwrap();
+        assert_eq!((m0.min, m0.max), (Some(whole.0), Some(whole.1)));
+    }
+}
