@@ -690,10 +690,11 @@
     } else {
       const [t, e1, e2, h, alpha, spin, x, y] = decodeRun(r);
       const pairs = (xs, ys) => Array.from(xs, (v, k) => [v, ys[k]]);
-      const e = r.along_wind ? ['E1 (along the wind)', 'E2 (across it)'] : ['east error', 'north error'];
-      $('run-note').textContent = 'Its descent, sampled every second from the release as the study\'s trajectories table lists it' +
-        (r.along_wind ? '' : '; the wind direction could not be had, so the error is shown east and north') + '.';
-      lineChart('run-error', 'wind-sensing error (ft/s)', 't_s', '', [{ name: e[0], data: pairs(t, e1) }, { name: e[1], data: pairs(t, e2) }]);
+      const e = r.along_wind ? ['E1 along the wind', 'E2 across'] : ['east', 'north'];
+      $('run-note').textContent = 'Its descent, sampled every second from the release, ' +
+        (DATA.trajectories.source === 'table' ? 'from the study\'s trajectories table' : 'run again through the study (which kept no trajectories)') +
+        (r.along_wind ? '' : '; the wind direction could not be had, so the error is shown east and north') + '. Scroll on a plot to zoom.';
+      lineChart('run-error', (r.along_wind ? 'E1, E2' : 'error') + ' (ft/s)', 't_s', '', [{ name: e[0], data: pairs(t, e1) }, { name: e[1], data: pairs(t, e2) }]);
       lineChart('run-altitude', 'altitude h_ft (ft)', 't_s', '', [{ name: 'h_ft', data: pairs(t, h) }]);
       lineChart('run-alpha', 'angle of attack alpha_deg (deg)', 't_s', '', [{ name: 'alpha_deg', data: pairs(t, alpha) }]);
       lineChart('run-spin', 'spin rate spin_rate_rad_s (rad/s)', 't_s', '', [{ name: 'spin_rate_rad_s', data: pairs(t, spin) }]);
@@ -709,9 +710,9 @@
       const half = Math.max(x1 - x0, y1 - y0, 1) * 0.55;
       const cx = (x0 + x1) / 2, cy = (y0 + y1) / 2;
       const what = helix ? 'the helix from above: about its mean over ' + fmt(period) + ' s (ft)' : 'ground track from above (ft)';
-      lineChart('run-helix', what, helix ? 'x_ft about its mean' : 'x_ft (east)', helix ? 'y_ft about its mean' : 'y_ft (north)', [{ name: helix ? 'helix' : 'track', data: pairs(hx, hy) }], {
-        xAxis: { type: 'value', name: 'x_ft (east)', nameLocation: 'middle', nameGap: 20, min: cx - half, max: cx + half, nameTextStyle: { fontSize: 10 }, axisLabel: { fontSize: 10, formatter: (v) => fmt(v) } },
-        yAxis: { type: 'value', name: 'y_ft (north)', min: cy - half, max: cy + half, nameTextStyle: { fontSize: 10 }, axisLabel: { fontSize: 10, formatter: (v) => fmt(v) } },
+      lineChart('run-helix', what, '', '', [{ name: helix ? 'helix' : 'track', data: pairs(hx, hy) }], {
+        xAxis: { type: 'value', name: 'x_ft east →, y_ft north ↑', nameLocation: 'middle', nameGap: 20, min: cx - half, max: cx + half, nameTextStyle: { fontSize: 10 }, axisLabel: { fontSize: 10, showMinLabel: false, showMaxLabel: false, formatter: (v) => fmt(v) } },
+        yAxis: { type: 'value', min: cy - half, max: cy + half, axisLabel: { fontSize: 10, showMinLabel: false, showMaxLabel: false, formatter: (v) => fmt(v) } },
         tooltip: { trigger: 'item' },
         dataZoom: [{ type: 'inside', xAxisIndex: 0, filterMode: 'none' }, { type: 'inside', yAxisIndex: 0, filterMode: 'none' }],
       });
@@ -904,16 +905,29 @@
     });
     $('copy-filter').addEventListener('click', copyFilter);
     $('helix-mode').addEventListener('change', () => { if (current >= 0) showRun(current, false); });
-    drawParallel();
-    setupScatter();
-    setupCampaign();
-    recompute();
-    sensitivity();
     window.addEventListener('resize', () => { for (const c of charts) c.resize(); });
+    // In stages, each in its own task, so the parallel coordinates show (and take a brush)
+    // before the rest is drawn.
     const first = DATA.trajectories.runs.length ? rowOf.get(DATA.trajectories.runs[0].run_id) : undefined;
-    if (first !== undefined) showRun(first, false);
     const settle = () => (drawn < changes || snapping ? setTimeout(settle, 20) : resolveReady(true));
-    setTimeout(settle, 0);
+    const stages = [
+      drawParallel,
+      () => { setupScatter(); setupCampaign(); recompute(); },
+      sensitivity,
+      () => { if (first !== undefined && current < 0) showRun(first, false); },
+      settle,
+    ];
+    const next = () => {
+      const stage = stages.shift();
+      try {
+        stage();
+      } catch (e) {
+        fail(e && e.message ? e.message : String(e));
+        throw e;
+      }
+      if (stages.length) setTimeout(next, 0);
+    };
+    next();
   }
 
   // For scripts (the browser test) and the curious: read and drive the page.
