@@ -683,7 +683,8 @@
     const r = held.get(id);
     $('run-charts').hidden = false;
     if (!r) {
-      $('run-note').textContent = status.text(i) !== 'ok'
+      // A failed run is one with a reason (the status names are the table's, not spelled here).
+      $('run-note').textContent = !reason.isMissing(i)
         ? 'This run failed (' + reason.text(i) + '): it has no trajectory.'
         : 'The page does not hold this run\'s trajectory. ' + trajectoriesSaid();
       for (const k of Object.keys(runCharts)) runCharts[k].clear();
