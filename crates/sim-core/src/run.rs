@@ -27,6 +27,20 @@ use thiserror::Error;
 /// run. At the report's 1-s interval this is 11 days of descent.
 pub const MAX_SAMPLES: usize = 1_000_000;
 
+/// How far below its stop altitude a run's state may be at the end of a step (ft) before
+/// the run fails: a step meets the stop event on the way down, so a state this far below
+/// means a step far too coarse for the motion (RK4 at 100 s leaves a hemisphere at
+/// -8e97 ft), not a descent. The triangle wind's half-period is 10,000 ft in the report's
+/// reference field, so no step that resolves the wind gets near it.
+pub const MAX_DEPTH_BELOW_STOP_FT: f64 = 10_000.0;
+
+/// How many times its release speed through the air (the terminal fall rate at the
+/// release, or the given release velocity relative to the wind when that is faster) a
+/// run's speed through the air may reach before the run fails. Drag holds a falling
+/// parachute near its terminal velocity, which only decreases as the air thickens, so ten
+/// times it is no descent.
+pub const MAX_SPEED_FACTOR: f64 = 10.0;
+
 /// Which equations of motion.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Hash)]
 #[serde(rename_all = "kebab-case")]
@@ -164,6 +178,15 @@ pub enum SimError {
         low_ft: f64,
         /// Range high end (ft).
         high_ft: f64,
+    },
+    /// The state left the physical range ([`MAX_DEPTH_BELOW_STOP_FT`],
+    /// [`MAX_SPEED_FACTOR`]): the numbers no longer describe a descent.
+    #[error("left the physical range at t = {t_s:.1} s: {what}; the integrator's step is too coarse for the motion (case.integrator)")]
+    OutsidePhysicalRange {
+        /// What left the range, with its value and the bound.
+        what: String,
+        /// Time (s).
+        t_s: f64,
     },
     /// The specification cannot be run (e.g. no terminal velocity exists).
     #[error("invalid run: {0}")]
@@ -410,6 +433,7 @@ fn drive<const N: usize, S: System<N>>(
         attitude_drift: attitude_drift(&y0),
         ..RunSummary::default()
     };
+    let range = PhysicalRange::of(spec, &y0);
     loop {
         if integrator.stats().accepted >= spec.stop.max_steps {
             return Err(SimError::StepBudget {
@@ -418,6 +442,7 @@ fn drive<const N: usize, S: System<N>>(
             });
         }
         integrator.step(system, spec.stop.max_time_s)?;
+        range.check(spec, integrator.t(), integrator.y())?;
         let (t0, t1) = (integrator.t_prev(), integrator.t());
         let h1 = integrator.y()[ALTITUDE];
         let h_prev = integrator.interpolate(t0)[ALTITUDE];
@@ -514,6 +539,64 @@ fn drive<const N: usize, S: System<N>>(
                 altitude_ft: h,
             });
         }
+    }
+}
+
+/// The bounds a run's state must stay within (see [`MAX_DEPTH_BELOW_STOP_FT`] and
+/// [`MAX_SPEED_FACTOR`]), checked once per accepted step: the integrator refuses NaN and
+/// infinity itself, but a coarse fixed step can carry a finite state anywhere.
+#[derive(Debug, Clone, Copy)]
+struct PhysicalRange {
+    /// Lowest altitude at the end of a step (ft).
+    lowest_ft: f64,
+    /// Fastest speed through the air (ft/s).
+    fastest_fps: f64,
+    /// The release speed the limit is a multiple of (ft/s), for the message.
+    release_fps: f64,
+}
+
+impl PhysicalRange {
+    fn of<const N: usize>(spec: &RunSpec, y0: &SVector<f64, N>) -> PhysicalRange {
+        let h0 = y0[ALTITUDE_SLOT];
+        let through_air = (y0.velocity_fps() - spec.wind.velocity_fps(h0)).norm();
+        let release_fps = spec.release_fall_rate().unwrap_or(0.0).max(through_air);
+        PhysicalRange {
+            lowest_ft: spec.stop.altitude_ft - MAX_DEPTH_BELOW_STOP_FT,
+            // No release speed at all (at rest in the air, no terminal velocity): no bound.
+            fastest_fps: if release_fps > 0.0 {
+                MAX_SPEED_FACTOR * release_fps
+            } else {
+                f64::INFINITY
+            },
+            release_fps,
+        }
+    }
+
+    fn check<const N: usize>(
+        &self,
+        spec: &RunSpec,
+        t_s: f64,
+        y: &SVector<f64, N>,
+    ) -> Result<(), SimError> {
+        let h = y[ALTITUDE_SLOT];
+        let what = if !y.iter().all(|v| v.is_finite()) {
+            "the state is not finite (NaN or infinity)".to_string()
+        } else if h < self.lowest_ft {
+            format!(
+                "altitude {h:.4e} ft is more than {MAX_DEPTH_BELOW_STOP_FT} ft below the stop altitude ({} ft)",
+                spec.stop.altitude_ft
+            )
+        } else {
+            let speed = (y.velocity_fps() - spec.wind.velocity_fps(h)).norm();
+            if speed <= self.fastest_fps {
+                return Ok(());
+            }
+            format!(
+                "speed through the air {speed:.4e} ft/s is more than {MAX_SPEED_FACTOR} times the release's ({:.1} ft/s)",
+                self.release_fps
+            )
+        };
+        Err(SimError::OutsidePhysicalRange { what, t_s })
     }
 }
 
