@@ -99,6 +99,34 @@ pub struct MassConfig {
     pub cg_above_store_ft: Option<f64>,
 }
 
+/// Relative slack of the triangle inequality of the moments of inertia: a flat disc sits on
+/// the bound itself (I_axial = 2 I_transverse), and decimal values of it in a file must not
+/// be refused for their last bit.
+const INERTIA_BOUND_SLACK: f64 = 1e-12;
+
+impl MassConfig {
+    /// The bound every rigid body's principal moments obey: each at most the sum of the
+    /// other two (I1 + I2 - I3 = 2 sum(m z^2) >= 0 about the principal axes; equality for a
+    /// plane lamina). With two equal transverse moments the only bound that can fail is
+    /// I_axial <= 2 I_transverse. Checked only when both moments are positive and finite
+    /// (otherwise that is the problem reported).
+    pub fn inertia_problems(&self, prefix: &str) -> Vec<String> {
+        let (it, ia) = (
+            self.transverse_inertia_slug_ft2,
+            self.axial_inertia_slug_ft2,
+        );
+        let valid = |v: f64| v.is_finite() && v > 0.0;
+        if valid(it) && valid(ia) && ia > 2.0 * it * (1.0 + INERTIA_BOUND_SLACK) {
+            vec![format!(
+                "{prefix}.mass.axial_inertia_slug_ft2: {ia} slug ft^2 is more than twice the transverse inertia (2 x {it} = {} slug ft^2); no rigid body has it: an axisymmetric body's axial moment is at most the sum of the two transverse ones (a flat disc has exactly twice)",
+                2.0 * it
+            )]
+        } else {
+            Vec::new()
+        }
+    }
+}
+
 /// A parachute file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -265,6 +293,7 @@ impl ParachuteConfig {
                 out.push(format!("{prefix}.{key}: expected a finite number, got {v}"));
             }
         }
+        out.extend(self.mass.inertia_problems(prefix));
         if self.store_weight_lbf > self.total_weight_lbf {
             out.push(format!(
                 "{prefix}.store_weight_lbf: the store ({} lbf) cannot outweigh the whole system (total_weight_lbf = {} lbf)",
