@@ -106,6 +106,26 @@ impl AeroData {
             )];
         }
         let blocks = mach_blocks(mach);
+        // Interleaved rows (mach 0.5, 1.0, 0.5, 1.0, ...) make one-row blocks: say so, not
+        // that the table has too few rows.
+        for (j, b) in blocks.iter().enumerate() {
+            if let Some(a) = blocks[..j].iter().find(|a| mach[a.start] == mach[b.start]) {
+                return vec![format!(
+                    "{origin}: mach {} appears in two separate blocks (rows {} and {}); list the rows of one Mach number together, a block per Mach, Mach increasing from block to block",
+                    mach[b.start],
+                    a.start + 2,
+                    b.start + 2
+                )];
+            }
+        }
+        if let Some(b) = blocks.iter().find(|b| b.len() < 2) {
+            return vec![format!(
+                "{origin}: the block of mach {} (row {}) has {} row; every mach block needs at least 2 rows of alpha_deg, ct, cn",
+                mach[b.start],
+                b.start + 2,
+                b.len()
+            )];
+        }
         let first = &self.alpha_deg[blocks[0].clone()];
         let mut problems = increasing_alpha(first, blocks[0].start, origin);
         for pair in blocks.windows(2) {
@@ -332,5 +352,80 @@ mod tests {
         let p = data.problems("f.csv").join("\n");
         assert!(p.contains("mach must increase"), "{p}");
         assert!(p.contains("same alpha_deg breakpoints"), "{p}");
+    }
+
+    /// Rows of two Mach numbers interleaved made one-row blocks, reported as "found 1" row
+    /// of a table of four.
+    #[test]
+    fn interleaved_mach_rows_are_named_as_such() {
+        let interleaved = |mach: Vec<f64>, alpha: Vec<f64>| AeroData {
+            ct: vec![1.0; mach.len()],
+            cn: vec![0.0; mach.len()],
+            alpha_deg: alpha,
+            mach: Some(mach),
+            cm: None,
+        };
+        for (mach, alpha, rows) in [
+            (
+                vec![0.5, 1.0, 0.5, 1.0],
+                vec![0.0, 0.0, 90.0, 90.0],
+                "rows 2 and 4",
+            ),
+            (
+                vec![0.5, 0.5, 1.0, 1.0, 0.5, 0.5],
+                vec![0.0, 90.0, 0.0, 90.0, 0.0, 90.0],
+                "rows 2 and 6",
+            ),
+            (vec![1.0, 0.5, 1.0], vec![0.0, 0.0, 90.0], "rows 2 and 4"),
+        ] {
+            let p = interleaved(mach, alpha).problems("f.csv").join("\n");
+            assert!(p.contains("appears in two separate blocks"), "{p}");
+            assert!(p.contains(rows), "{p}");
+            assert!(!p.contains("found 1"), "{p}");
+        }
+        // A block of one row in a table that is not interleaved: that block is named.
+        let p = interleaved(vec![0.5, 0.5, 1.0], vec![0.0, 90.0, 0.0])
+            .problems("f.csv")
+            .join("\n");
+        assert!(p.contains("the block of mach 1 (row 4) has 1 row"), "{p}");
+    }
+
+    /// Every CSV column the table does not read is refused, with the nearest valid name:
+    /// a misspelt moment column ran as if there were none.
+    #[test]
+    fn unknown_and_duplicate_columns_are_refused() {
+        let path = Path::new("t.csv");
+        for (header, named, nearest) in [
+            ("alpha_deg,ct,cn,C_m", "\"C_m\" (column 4)", Some("cm")),
+            ("alpha_deg,ct,cn,CM", "\"CM\" (column 4)", Some("cm")),
+            ("alpha_deg,ct,cn,cmm", "\"cmm\" (column 4)", Some("cm")),
+            ("Mach,alpha_deg,ct,cn", "\"Mach\" (column 1)", Some("mach")),
+            ("alpha_deg,ct,cn,", "column 4 has no name", None),
+        ] {
+            let text = format!("# a table\n{header}\n0,1.3,0,0\n90,0,0.5,0\n");
+            let e = AeroData::from_csv(path, &text).unwrap_err().to_string();
+            assert!(e.starts_with("t.csv: line 2: "), "{e}");
+            assert!(e.contains(named), "{e}");
+            match nearest {
+                Some(n) => assert!(
+                    e.contains(&format!("the nearest valid name is {n:?}")),
+                    "{e}"
+                ),
+                None => assert!(!e.contains("nearest"), "{e}"),
+            }
+            assert!(
+                e.contains("expected columns alpha_deg, ct, cn (and optionally cm, mach)"),
+                "{e}"
+            );
+        }
+        let e = AeroData::from_csv(path, "alpha_deg,ct,cn,ct\n0,1,0,2\n90,0,1,0\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains(
+                "t.csv: line 1: column \"ct\" appears twice in the header (columns 2 and 4)"
+            ),
+            "{e}"
+        );
     }
 }

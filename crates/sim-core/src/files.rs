@@ -3,7 +3,10 @@
 //!
 //! One reader for every CSV the project takes (aerodynamic tables, wind tables, the rows of a
 //! `list` study): `#` starts a comment, cells are trimmed, the first non-comment line is the
-//! header, and each record keeps its line number so a bad cell is reported where it is.
+//! header, and each record keeps its line number so a bad cell is reported where it is. A
+//! header that names a column twice is refused (which one would count?), and so is a column
+//! the table does not read ([`CsvFile::require`], [`unknown_column`]): a misspelt `C_m` must
+//! not run as if the moment table were absent.
 
 use crate::error::{InputError, Problem};
 use std::path::{Path, PathBuf};
@@ -47,6 +50,8 @@ pub struct CsvFile {
     pub path: PathBuf,
     /// Column names, trimmed.
     pub headers: Vec<String>,
+    /// The header's line in the file (1-based).
+    pub header_line: u64,
     /// Data lines in file order.
     pub records: Vec<CsvRecord>,
 }
@@ -84,12 +89,28 @@ impl CsvFile {
             }
             line as u64 + 1
         };
-        let headers = reader
+        let header = reader
             .headers()
             .map_err(|e| csv_error(path, &e, line_of))?
-            .iter()
-            .map(str::to_string)
-            .collect();
+            .clone();
+        let header_line = line_of(header.position().map_or(0, |p| p.byte()));
+        let headers: Vec<String> = header.iter().map(str::to_string).collect();
+        for (j, name) in headers.iter().enumerate() {
+            if let Some(first) = headers[..j].iter().position(|h| h == name) {
+                return Err(InputError::in_file(
+                    path,
+                    Problem::at_line(
+                        header_line,
+                        None,
+                        format!(
+                            "column {name:?} appears twice in the header (columns {} and {}); name each column once",
+                            first + 1,
+                            j + 1
+                        ),
+                    ),
+                ));
+            }
+        }
         let mut records = Vec::new();
         for (i, record) in reader.records().enumerate() {
             let record = record.map_err(|e| csv_error(path, &e, line_of))?;
@@ -104,6 +125,7 @@ impl CsvFile {
         Ok(CsvFile {
             path: path.to_path_buf(),
             headers,
+            header_line,
             records,
         })
     }
@@ -114,22 +136,45 @@ impl CsvFile {
     }
 
     /// The indices of the `required` columns, or an error listing what the header should
-    /// hold (`optional` columns are named in it too) and what it holds.
+    /// hold (`optional` columns are named in it too) and what it holds. A column that is
+    /// neither required nor optional is refused, naming the nearest valid name.
     pub fn require(&self, required: &[&str], optional: &[&str]) -> Result<Vec<usize>, InputError> {
+        let mut expected = required.join(", ");
+        if !optional.is_empty() {
+            expected += &format!(" (and optionally {})", optional.join(", "));
+        }
         let found: Option<Vec<usize>> = required.iter().map(|c| self.column(c)).collect();
-        found.ok_or_else(|| {
-            let mut expected = required.join(", ");
-            if !optional.is_empty() {
-                expected += &format!(" (and optionally {})", optional.join(", "));
-            }
-            InputError::whole(
+        let Some(found) = found else {
+            return Err(InputError::whole(
                 &self.path,
                 format!(
                     "expected a header with columns {expected}; found {:?}",
                     self.headers
                 ),
-            )
-        })
+            ));
+        };
+        let valid: Vec<&str> = required.iter().chain(optional).copied().collect();
+        let problems: Vec<Problem> = self
+            .headers
+            .iter()
+            .enumerate()
+            .filter(|(_, h)| !valid.contains(&h.as_str()))
+            .map(|(j, h)| {
+                Problem::at_line(
+                    self.header_line,
+                    None,
+                    format!(
+                        "{}; expected columns {expected}",
+                        unknown_column(h, j, &valid)
+                    ),
+                )
+            })
+            .collect();
+        if problems.is_empty() {
+            Ok(found)
+        } else {
+            Err(InputError::of(problems).in_file_of(&self.path))
+        }
     }
 
     /// The number in column `index` (named `name` in messages) of `record`.
@@ -154,6 +199,41 @@ impl CsvFile {
             .map(|r| self.number(r, index, name))
             .collect()
     }
+}
+
+/// What is wrong with header column `name` (the `index`-th, 0-based) that is not one of
+/// `valid`: its name and position, and the valid name nearest to it.
+pub fn unknown_column(name: &str, index: usize, valid: &[&str]) -> String {
+    let shown = if name.is_empty() {
+        format!("column {} has no name", index + 1)
+    } else {
+        format!(
+            "column {name:?} (column {}) is not one this table reads",
+            index + 1
+        )
+    };
+    match nearest_name(name, valid).filter(|_| !name.is_empty()) {
+        Some(near) => format!("{shown}; the nearest valid name is {near:?}"),
+        None => shown,
+    }
+}
+
+/// The name of `valid` nearest to `wanted`: compared without case, `_`, `-` or spaces
+/// first (`C_m` and `CM` are `cm`), then by edit distance.
+pub fn nearest_name<'a>(wanted: &str, valid: &[&'a str]) -> Option<&'a str> {
+    let plain = |s: &str| -> String {
+        s.chars()
+            .filter(|c| !matches!(c, '_' | '-' | ' ' | '.'))
+            .flat_map(char::to_lowercase)
+            .collect()
+    };
+    let wanted_plain = plain(wanted);
+    valid.iter().copied().min_by_key(|v| {
+        (
+            strsim::levenshtein(&wanted_plain, &plain(v)),
+            strsim::levenshtein(wanted, v),
+        )
+    })
 }
 
 /// A malformed record or header, at the line an editor shows (`line_of` a byte offset)

@@ -748,4 +748,51 @@ mod tests {
         assert!(TabulatedWind::new(vec![0.0, 0.0], vec![Vector3::zeros(); 2]).is_err());
         assert!(TabulatedWind::new(vec![], vec![]).is_err());
     }
+
+    /// A wind table's columns are checked as an aerodynamic table's: a misspelt vertical
+    /// wind column ran as calm air, a duplicated one took the first.
+    #[test]
+    fn wind_table_columns_must_be_known_and_once_each() {
+        let path = Path::new("w.csv");
+        let rows = "0,1,2,3\n1000,1,2,3\n";
+        for (header, named, nearest) in [
+            (
+                "altitude_ft,east_fps,north_fps,up_fsp",
+                "\"up_fsp\"",
+                "up_fps",
+            ),
+            (
+                "altitude_ft,east_fps,north_fps,Up_fps",
+                "\"Up_fps\"",
+                "up_fps",
+            ),
+            (
+                "altitude_ft,east_fps,north_fps,north",
+                "\"north\"",
+                "north_fps",
+            ),
+        ] {
+            let e = TabulatedWind::from_csv(path, &format!("{header}\n{rows}"))
+                .unwrap_err()
+                .to_string();
+            assert!(e.starts_with("w.csv: line 1: column "), "{e}");
+            assert!(e.contains(named), "{e}");
+            assert!(
+                e.contains(&format!("the nearest valid name is {nearest:?}")),
+                "{e}"
+            );
+        }
+        let e = TabulatedWind::from_csv(
+            path,
+            &format!("altitude_ft,east_fps,north_fps,east_fps\n{rows}"),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("column \"east_fps\" appears twice"), "{e}");
+        assert!(TabulatedWind::from_csv(
+            path,
+            &format!("altitude_ft,east_fps,north_fps,up_fps\n{rows}")
+        )
+        .is_ok());
+    }
 }
