@@ -109,7 +109,7 @@ impl Study {
         let levels = section.levels.unwrap_or(4);
         sampler::check_sampler(file, &section, sampler, &parameters, levels, &raw)?;
         let list_rows = if sampler == SamplerKind::List {
-            rows::list_rows(file, &dir, &section, &raw.rows, &parameters)?
+            rows::list_rows(file, &dir, &section, &raw.rows, &parameters, &files)?
         } else {
             Vec::new()
         };

@@ -191,6 +191,38 @@ fn preload(path: &str, file: &Path, files: &InputFiles) -> Result<(), InputError
     Ok(())
 }
 
+/// Reads the file a file-valued parameter (`parachute`, `...aero.table`, `wind.file`) names
+/// in `value`, once, into `files`, so a run never meets a file that is missing or broken; the
+/// same for a grid's `values` and a list's rows (`label` locates the value in messages).
+/// File values stay as written (so tables do not depend on where the study lives); they
+/// resolve against the study's folder when applied. Other values pass untouched.
+pub(super) fn read_file_value(
+    file: &Path,
+    dir: &Path,
+    label: &str,
+    path: &str,
+    value: &ParamValue,
+    files: &InputFiles,
+) -> Result<(), InputError> {
+    let ParamValue::Text(s) = value else {
+        return Ok(());
+    };
+    if !is_file_parameter(path) {
+        return Ok(());
+    }
+    let resolved = dir.join(s);
+    if !resolved.is_file() {
+        return Err(err(
+            file,
+            format!(
+                "{label}: file {} does not exist (paths are relative to the study file)",
+                resolved.display()
+            ),
+        ));
+    }
+    preload(path, &resolved, files).map_err(|e| err(file, format!("{label}: {e}")))
+}
+
 /// Checks `[[parameter]]` number `i` against the case; file values are read (once, into
 /// `files`) so a run never meets a file that is missing or broken.
 pub fn validate_parameter(
@@ -262,21 +294,7 @@ pub fn validate_parameter(
                     ));
                 }
                 let value = parsed.expect("checked");
-                // File values stay as written (so tables do not depend on where the study
-                // lives); they resolve against the study's folder when applied.
-                if let ParamValue::Text(s) = &value {
-                    if is_file_parameter(&spec.path) {
-                        let resolved = dir.join(s);
-                        if !resolved.is_file() {
-                            return Err(err(
-                                file,
-                                format!("{key}.values[{j}]: file {} does not exist (paths are relative to the study file)", resolved.display()),
-                            ));
-                        }
-                        preload(&spec.path, &resolved, files)
-                            .map_err(|e| err(file, format!("{key}.values[{j}]: {e}")))?;
-                    }
-                }
+                read_file_value(file, dir, &format!("{key}.values[{j}]"), &spec.path, &value, files)?;
                 out.push(value);
             }
             Domain::Values(out)

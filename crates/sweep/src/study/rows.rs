@@ -2,9 +2,10 @@
 //! giving a value for every parameter path.
 
 use super::err;
-use super::parameter::{ParamValue, Parameter};
+use super::parameter::{read_file_value, ParamValue, Parameter};
 use super::schema::StudySection;
 use sim_core::files::CsvFile;
+use sim_core::inputs::InputFiles;
 use sim_core::InputError;
 use std::path::Path;
 use toml::Value;
@@ -15,6 +16,7 @@ pub(super) fn list_rows(
     section: &StudySection,
     rows: &[toml::Table],
     parameters: &[Parameter],
+    files: &InputFiles,
 ) -> Result<Vec<Vec<ParamValue>>, InputError> {
     let mut tables: Vec<(String, toml::Table)> = rows
         .iter()
@@ -25,6 +27,24 @@ pub(super) fn list_rows(
         let path = dir.join(csv_file);
         // Name the study and its key too: "./rows: Is a directory" alone said neither.
         let csv = CsvFile::read(&path).map_err(|e| err(file, format!("study.rows_file: {e}")))?;
+        let paths: Vec<&str> = parameters.iter().map(|p| p.path.as_str()).collect();
+        if let Some((j, h)) = csv
+            .headers
+            .iter()
+            .enumerate()
+            .find(|(_, h)| !paths.contains(&h.as_str()))
+        {
+            return Err(err(
+                file,
+                format!(
+                    "study.rows_file: {} line {}: {}; expected one column per [[parameter]] path ({})",
+                    path.display(),
+                    csv.header_line,
+                    sim_core::files::unknown_column(h, j, &paths),
+                    paths.join(", ")
+                ),
+            ));
+        }
         for record in &csv.records {
             let mut t = toml::Table::new();
             for (h, cell) in csv.headers.iter().zip(&record.cells) {
@@ -46,9 +66,13 @@ pub(super) fn list_rows(
     let mut out = Vec::new();
     for (label, t) in tables {
         if let Some(extra) = t.keys().find(|k| !parameters.iter().any(|p| &p.path == *k)) {
+            let paths: Vec<&str> = parameters.iter().map(|p| p.path.as_str()).collect();
+            let nearest = sim_core::files::nearest_name(extra, &paths)
+                .map(|n| format!(" (nearest: {n:?})"))
+                .unwrap_or_default();
             return Err(err(
                 file,
-                format!("{label}: {extra:?} is not one of the [[parameter]] paths"),
+                format!("{label}: {extra:?} is not one of the [[parameter]] paths{nearest}"),
             ));
         }
         let mut row = Vec::new();
@@ -67,6 +91,8 @@ pub(super) fn list_rows(
                     ),
                 ));
             }
+            // A row's files are read and checked as a grid's values are.
+            read_file_value(file, dir, &label, &p.path, &v, files)?;
             row.push(v);
         }
         out.push(row);
