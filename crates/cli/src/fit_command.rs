@@ -89,6 +89,8 @@ fn dispatch(command: Command) -> sweep::error::Result<ExitCode> {
             threads,
         } => {
             let cal = Calibration::load(&file)?;
+            // The same bound as `sweep --threads`, before any run.
+            let threads = Some(sweep::study::limits::worker_threads(threads)?);
             let out_dir = out.unwrap_or_else(|| Path::new("results").join(&cal.section.name));
             let report = calibrate(
                 &cal,

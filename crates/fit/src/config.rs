@@ -33,6 +33,9 @@ impl SolverKind {
     }
 }
 
+/// Most particles of a swarm (`fit.particles`).
+pub const MAX_PARTICLES: usize = 10_000;
+
 fn default_max_evaluations() -> usize {
     200
 }
@@ -365,6 +368,14 @@ impl Calibration {
             return Err(err(
                 file,
                 "fit.particles: a positive swarm size, only for solver = \"particle-swarm\"",
+            ));
+        }
+        // argmin's swarm holds every particle's position, velocity and best point: 10^9
+        // particles asked for 24 GB and aborted instead of saying so.
+        if let Some(p) = s.particles.filter(|&p| p > MAX_PARTICLES) {
+            return Err(err(
+                file,
+                format!("fit.particles: {p} is more than {MAX_PARTICLES}: the swarm keeps every particle's position, velocity and best point in memory and evaluates them all at each iteration (usual swarms hold 10 to 100)"),
             ));
         }
         let parachute_file = raw

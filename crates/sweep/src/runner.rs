@@ -213,12 +213,7 @@ pub fn run_study(study: &Study, opts: &RunOptions) -> Result<RunCounts> {
         planned: plan.len(),
         design_version: design_version(study.sampler),
     };
-    let threads = opts
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    if threads == 0 {
-        return Err(Error::input("--threads: expected at least 1"));
-    }
+    let threads = crate::study::limits::worker_threads(opts.threads)?;
     let dir = &opts.out_dir;
     // The folder is this process's until the study returns (docs/reliability.md).
     let folder = claim(dir, Intent::of_flags(opts.resume, opts.force), &STUDY)?;

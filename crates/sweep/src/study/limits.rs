@@ -22,3 +22,25 @@ pub fn lhs_too_large(runs: usize) -> String {
         "sampler \"lhs\" plans {runs} runs, more than {LHS_MAX_RUNS}: a Latin hypercube's permutations couple all its runs, so every process (each shard too) generates it whole; use sampler \"random\" (run by run, up to {MAX_RUNS} runs) for more"
     )
 }
+
+/// Most worker threads (`--threads`) per core this process may use. The runs are CPU-bound,
+/// so threads beyond the cores only wait, and idle worker threads spin looking for work:
+/// measured on 2 cores, a one-run study took 0.2 s with 32 threads, 1 s with 256, 12 s with
+/// 1,024, and did not finish in a minute with 3,000 (10,000 hung).
+pub const MAX_THREADS_PER_CORE: usize = 16;
+
+/// The worker threads of a run of `sweep` or `fit`: `requested` (`--threads`), or one per
+/// core this process may use; refused outside 1 to [`MAX_THREADS_PER_CORE`] per core, with
+/// the reason. Results do not depend on it (docs/reliability.md).
+pub fn worker_threads(requested: Option<usize>) -> Result<usize, sim_core::InputError> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let most = MAX_THREADS_PER_CORE * cores;
+    match requested {
+        None => Ok(cores),
+        Some(0) => Err(sim_core::InputError::new("--threads: expected at least 1")),
+        Some(n) if n > most => Err(sim_core::InputError::new(format!(
+            "--threads {n}: expected at most {most} ({MAX_THREADS_PER_CORE} per core of the {cores} this process may use): the runs are CPU-bound, so more threads only wait, and thousands of idle threads spinning for work stall the study; the results do not depend on the thread count"
+        ))),
+        Some(n) => Ok(n),
+    }
+}
