@@ -12,9 +12,24 @@ pub fn folder_of(file: &Path) -> PathBuf {
     }
 }
 
+/// Longest name of a study or calibration: it names its output folder, and file systems
+/// cap a name at 255 bytes (a 300-character name failed only when the folder was created,
+/// exit 3); the rest is room for the names the tools derive from it (job names, `-merge`).
+pub const MAX_NAME_CHARS: usize = 128;
+
 /// Checks that `name` (at `key` of `file`) can name an output folder under `results/`:
-/// letters, digits, '-', '_' or '.', not starting with '.'.
+/// letters, digits, '-', '_' or '.', not starting with '.', at most [`MAX_NAME_CHARS`].
 pub fn check_folder_name(file: &Path, key: &str, name: &str) -> Result<(), InputError> {
+    if name.chars().count() > MAX_NAME_CHARS {
+        return Err(InputError::at_key(
+            file,
+            key,
+            format!(
+                "a name of {} characters; expected at most {MAX_NAME_CHARS} (it names the output folder, and file systems cap a name at 255 bytes)",
+                name.chars().count()
+            ),
+        ));
+    }
     let valid = !name.trim().is_empty()
         && !name.starts_with('.')
         && name
@@ -50,6 +65,15 @@ mod tests {
                 "{e}"
             );
         }
+        let long = "a".repeat(MAX_NAME_CHARS + 1);
+        let e = check_folder_name(f, "study.name", &long)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("a name of 129 characters; expected at most 128"),
+            "{e}"
+        );
+        assert!(check_folder_name(f, "study.name", &long[1..]).is_ok());
         assert_eq!(folder_of(Path::new("x.toml")), PathBuf::from("."));
         assert_eq!(folder_of(Path::new("a/x.toml")), PathBuf::from("a"));
     }
