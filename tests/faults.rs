@@ -519,3 +519,163 @@ fn a_kill_before_the_state_was_written_still_resumes() {
     assert_eq!(o.status.code(), Some(0), "{}", describe(&o));
     assert_eq!(read(&tmp.path().join("out/runs.parquet")).height(), 3);
 }
+
+// ------------------------------------------------------------------------------------------
+// What a resume counts as done
+// ------------------------------------------------------------------------------------------
+
+/// Copies folder `from` to `to`, recursively.
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap().flatten() {
+        let (src, dst) = (e.path(), to.join(e.file_name()));
+        if src.is_dir() {
+            copy_dir(&src, &dst);
+        } else {
+            std::fs::copy(&src, &dst).unwrap();
+        }
+    }
+}
+
+/// The bytes of every file under `dir`, by relative path (both layouts).
+fn bytes_under(dir: &Path, sub: &str) -> Vec<(PathBuf, Vec<u8>)> {
+    let mut out: Vec<_> = files(&dir.join(sub))
+        .into_iter()
+        .map(|f| {
+            (
+                f.strip_prefix(dir).unwrap().to_path_buf(),
+                std::fs::read(&f).unwrap(),
+            )
+        })
+        .collect();
+    out.sort();
+    out
+}
+
+/// The finished part files of an interrupted study's `table` (`runs`, `trajectories`).
+fn chunk_parts(dir: &Path, table: &str) -> Vec<PathBuf> {
+    let mut p: Vec<PathBuf> = std::fs::read_dir(dir.join(".parts").join(table))
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "parquet"))
+        .collect();
+    p.sort();
+    p
+}
+
+/// Cuts a file to half its length (a copy or a disk that lost its end).
+fn truncate_half(f: &Path) {
+    let len = std::fs::metadata(f).unwrap().len();
+    let file = std::fs::OpenOptions::new().write(true).open(f).unwrap();
+    file.set_len(len / 2).unwrap();
+}
+
+/// A chunk of an interrupted study is done only when every table it owes is there and
+/// readable (its runs part and, with trajectories, its trajectories part); otherwise the
+/// resume says so and runs it again. The resumed tables equal an uninterrupted run's in
+/// both layouts. Before, a missing trajectories part (or one removed after the tool had
+/// reported it unreadable) counted as done: the final trajectories lacked those runs, exit 0.
+#[test]
+fn a_resumed_chunk_is_done_only_when_every_table_it_owes_is_there() {
+    let tmp = workspace();
+    let cwd = tmp.path();
+    write(
+        &cwd.join("small.toml"),
+        &STUDY.replace("samples = 600", "samples = 240"),
+    );
+    let clean = |out: &str, layout: &str| {
+        let o = sweep(
+            cwd,
+            &["small.toml", "--out", out, "--quiet", "--layout", layout],
+        );
+        assert_eq!(o.status.code(), Some(0), "{}", describe(&o));
+    };
+    clean("ref", "file");
+    clean("ref-dataset", "dataset");
+    let killed = cwd.join("killed");
+    let args = ["small.toml", "--out", "killed", "--quiet", "--threads", "1"];
+    assert!(
+        start_and_kill(cwd, &args, &killed, 3),
+        "the study finished before it could be killed; make it longer"
+    );
+    assert!(chunk_parts(&killed, "runs").len() >= 3);
+    type Damage = fn(&Path);
+    let variants: Vec<(&str, &str, Damage)> = vec![
+        (
+            "a trajectories part removed (as after the tool reported it unreadable)",
+            "file",
+            |d| std::fs::remove_file(&chunk_parts(d, "trajectories")[1]).unwrap(),
+        ),
+        (
+            "a trajectories part removed, resumed into datasets",
+            "dataset",
+            |d| std::fs::remove_file(&chunk_parts(d, "trajectories")[0]).unwrap(),
+        ),
+        ("a trajectories part truncated", "file", |d| {
+            truncate_half(&chunk_parts(d, "trajectories")[1])
+        }),
+        ("a trajectories part emptied", "file", |d| {
+            std::fs::write(&chunk_parts(d, "trajectories")[0], b"").unwrap()
+        }),
+        ("a runs part truncated", "file", |d| {
+            truncate_half(&chunk_parts(d, "runs")[2])
+        }),
+        (
+            "a trajectories part holding another chunk's runs",
+            "file",
+            |d| {
+                let t = chunk_parts(d, "trajectories");
+                std::fs::copy(&t[2], &t[0]).unwrap();
+            },
+        ),
+        ("every trajectories part removed", "dataset", |d| {
+            for t in chunk_parts(d, "trajectories") {
+                std::fs::remove_file(t).unwrap();
+            }
+        }),
+    ];
+    for (i, (what, layout, damage)) in variants.iter().enumerate() {
+        let out = cwd.join(format!("v{i}"));
+        copy_dir(&killed, &out);
+        damage(&out);
+        let o = sweep(
+            cwd,
+            &[
+                "small.toml",
+                "--out",
+                out.to_str().unwrap(),
+                "--resume",
+                "--quiet",
+                "--layout",
+                layout,
+            ],
+        );
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(0), "{what}: {}", describe(&o));
+        assert!(
+            stderr.contains("the chunk is incomplete") && stderr.contains("its runs are run again"),
+            "{what}: the rerun is said: {stderr}"
+        );
+        let reference = cwd.join(if *layout == "file" {
+            "ref"
+        } else {
+            "ref-dataset"
+        });
+        for table in ["runs", "trajectories"] {
+            let sub = if *layout == "file" {
+                format!("{table}.parquet")
+            } else {
+                table.to_string()
+            };
+            assert!(
+                bytes_under(&out, &sub) == bytes_under(&reference, &sub),
+                "{what}: the resumed {sub} differs from an uninterrupted run's"
+            );
+        }
+        eprintln!(
+            "{what}: rerun and identical ({})",
+            stderr.lines().next().unwrap_or("")
+        );
+    }
+}

@@ -101,9 +101,12 @@ fn prepare_folder(study: &Study, opts: &RunOptions, state: &State, found: Found)
                 study.sampler.name(),
                 state.design_version
             ))),
-            Some(_) => return Err(Error::input(format!(
-                "{}: --resume: the interrupted run was another shard; resume it with the same --shard",
-                dir.display()
+            Some(p) => return Err(Error::input(format!(
+                "{}: --resume: the interrupted run was {}, not {}; resume it with the same --shard ({})",
+                dir.display(),
+                shard_name(Shard { index: p.shard_index, count: p.shard_count }),
+                shard_name(opts.shard),
+                if p.shard_count == 1 { "none".to_string() } else { format!("{}/{}", p.shard_index, p.shard_count) }
             ))),
             None if dir.join("manifest.json").is_file() => {}
             // Killed between creating .parts and writing its state.json: nothing ran
@@ -123,6 +126,88 @@ fn prepare_folder(study: &Study, opts: &RunOptions, state: &State, found: Found)
         std::fs::create_dir_all(dir.join(PARTS).join(sub)).on(&dir.join(PARTS), "create")?;
     }
     write_json_atomic(&dir.join(PARTS).join("state.json"), state)
+}
+
+/// "the whole study" or "shard K/N", for messages.
+fn shard_name(shard: Shard) -> String {
+    if shard.count == 1 {
+        "the whole study".into()
+    } else {
+        format!("shard {}/{}", shard.index, shard.count)
+    }
+}
+
+/// The run_id ranges of the chunks an earlier attempt finished. A chunk is done only when
+/// every table it owes is there and readable: its runs part and, when the study keeps
+/// trajectories, its trajectories part, holding only the chunk's runs. A chunk short of one
+/// (a part removed, e.g. after the tool reported it unreadable, or truncated) is said,
+/// removed and run again; it never counts as done with its trajectories missing. A
+/// trajectories part whose runs part never landed is an unfinished chunk: dropped.
+fn finished_chunks(
+    runs_dir: &Path,
+    traj_dir: &Path,
+    trajectories: bool,
+) -> Result<Vec<std::ops::Range<u64>>> {
+    let mut done = Vec::new();
+    for part in list_parts(runs_dir)? {
+        let traj = traj_dir.join(part.file_name().unwrap_or_default());
+        let verdict = (|| -> std::result::Result<Vec<u64>, String> {
+            // The whole runs part (it is small), so a damaged one is found now, not when
+            // the parts are joined.
+            let runs = crate::output::read_parquet(&part).map_err(|e| e.chain())?;
+            let ids: Vec<u64> = runs
+                .column("run_id")
+                .and_then(|c| c.u64().map(|c| c.into_no_null_iter().collect()))
+                .map_err(|e| format!("no run_id column: {e}"))?;
+            if trajectories {
+                if !traj.is_file() {
+                    return Err(format!(
+                        "its trajectories part {} is missing",
+                        traj.display()
+                    ));
+                }
+                let theirs = part_run_ids(&traj).map_err(|e| e.chain())?;
+                let (lo, hi) = (ids.iter().min(), ids.iter().max());
+                if let Some(stray) = theirs
+                    .iter()
+                    .find(|id| lo.is_none_or(|lo| *id < lo) || hi.is_none_or(|hi| *id > hi))
+                {
+                    return Err(format!(
+                        "its trajectories part {} holds run {stray}, not one of this chunk's",
+                        traj.display()
+                    ));
+                }
+            }
+            Ok(ids)
+        })();
+        match verdict {
+            Ok(ids) => done.extend(ranges_of(ids)),
+            Err(why) => {
+                crate::errln!(
+                    "warning: {}: the chunk is incomplete ({why}); its runs are run again",
+                    part.display()
+                );
+                for file in [&part, &traj] {
+                    match std::fs::remove_file(file) {
+                        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                            return Err(Error::io("remove", file, e))
+                        }
+                        _ => {}
+                    }
+                }
+            }
+        }
+    }
+    done.sort_by_key(|r| r.start);
+    for part in list_parts(traj_dir)? {
+        if !runs_dir
+            .join(part.file_name().unwrap_or_default())
+            .is_file()
+        {
+            std::fs::remove_file(&part).on(&part, "remove")?;
+        }
+    }
+    Ok(done)
 }
 
 /// Removes `.parts` whole or not at all: it is renamed aside first (atomic), then deleted. A
@@ -225,6 +310,30 @@ pub fn run_study(study: &Study, opts: &RunOptions) -> Result<RunCounts> {
                 dir.display()
             )));
         }
+        let held = Shard {
+            index: manifest.shard.index,
+            count: manifest.shard.count,
+        };
+        if held != opts.shard {
+            // It is complete as what it is, not as what was asked: half the runs of a
+            // study are not the study.
+            return Err(Error::input(format!(
+                "{}: --resume: this folder holds {} (run_ids {}..{}), not {}; {}",
+                dir.display(),
+                shard_name(held),
+                manifest.shard.first_run_id,
+                manifest.shard.end_run_id,
+                shard_name(opts.shard),
+                if held.count > 1 && opts.shard == Shard::WHOLE {
+                    "join the shard folders with `sweep merge --out DIR SHARD...`, or run the whole study into another folder".to_string()
+                } else {
+                    format!(
+                        "resume it with --shard {}/{}, or use another folder",
+                        held.index, held.count
+                    )
+                }
+            )));
+        }
         crate::errln!("{}: already complete; nothing to resume", dir.display());
         return Ok(RunCounts {
             planned: manifest.planned_in_shard,
@@ -237,21 +346,8 @@ pub fn run_study(study: &Study, opts: &RunOptions) -> Result<RunCounts> {
     let runs_dir = dir.join(PARTS).join("runs");
     let traj_dir = dir.join(PARTS).join("trajectories");
 
-    // What earlier, interrupted attempts finished: one run_id range per part file.
-    let mut done_ids: Vec<std::ops::Range<u64>> = Vec::new();
-    for part in list_parts(&runs_dir)? {
-        done_ids.extend(ranges_of(part_run_ids(&part)?));
-    }
-    done_ids.sort_by_key(|r| r.start);
-    // A trajectories part whose runs part never landed is incomplete: drop it.
-    for part in list_parts(&traj_dir)? {
-        if !runs_dir
-            .join(part.file_name().unwrap_or_default())
-            .is_file()
-        {
-            std::fs::remove_file(&part).on(&part, "remove")?;
-        }
-    }
+    // What earlier, interrupted attempts finished: one run_id range per complete chunk.
+    let done_ids = finished_chunks(&runs_dir, &traj_dir, study.section.trajectories)?;
     let todo = gaps(range.start as u64..range.end as u64, &done_ids);
     let left: u64 = todo.iter().map(|r| r.end - r.start).sum();
     let resumed = range.len() - left as usize;
@@ -381,6 +477,20 @@ pub(crate) fn check_runs(table: &Table, range: std::ops::Range<usize>) -> Result
     Ok(failed)
 }
 
+/// A part file being joined into the final tables; a damaged one is an error that says how
+/// to recover (its chunk reruns once the part is gone: [`finished_chunks`]).
+fn read_part(part: &Path) -> Result<polars::prelude::DataFrame> {
+    crate::output::read_parquet(part).map_err(|e| {
+        Error::table(
+            part,
+            format!(
+                "a finished chunk's part file cannot be read ({}); delete it and rerun with --resume: that chunk's runs are run again",
+                e.chain()
+            ),
+        )
+    })
+}
+
 /// Joins the parts into the final tables and computes sensitivity indices.
 fn finish(
     study: &Study,
@@ -399,7 +509,7 @@ fn finish(
         runs_frame(study, &[])?,
     )?;
     for part in list_parts(&dir.join(PARTS).join("runs"))? {
-        runs.push(crate::output::read_parquet(&part)?)?;
+        runs.push(read_part(&part)?)?;
     }
     // Checked before the rename: a wrong table never lands under its final name.
     let mut failed = 0;
@@ -423,7 +533,7 @@ fn finish(
             trajectories_frame(&[])?,
         )?;
         for part in list_parts(&dir.join(PARTS).join("trajectories"))? {
-            trajectories.push(crate::output::read_parquet(&part)?)?;
+            trajectories.push(read_part(&part)?)?;
         }
         trajectories.finish()?;
     }
