@@ -81,7 +81,9 @@ fn check_figures(report_dir: &Path, stems: &[&str]) {
         let name = entry.unwrap().file_name().to_string_lossy().into_owned();
         // The folder's lock file stays for good (docs/reliability.md); nothing else hidden.
         assert!(
-            !name.starts_with('.') || name == sweep::folder::LOCK_FILE,
+            !name.starts_with('.')
+                || name == sweep::folder::LOCK_FILE
+                || name == sweep::owned::MARKER,
             "left over: {name}"
         );
     }
@@ -192,7 +194,9 @@ fn report_point_mass_campaign_slopes_near_one() {
         let name = entry.unwrap().file_name().to_string_lossy().into_owned();
         // The folder's lock file stays for good (docs/reliability.md); nothing else hidden.
         assert!(
-            !name.starts_with('.') || name == sweep::folder::LOCK_FILE,
+            !name.starts_with('.')
+                || name == sweep::folder::LOCK_FILE
+                || name == sweep::owned::MARKER,
             "left over: {name}"
         );
     }

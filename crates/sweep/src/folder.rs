@@ -13,8 +13,16 @@
 //! The lock file itself is never deleted or replaced (`--force` empties the folder around
 //! it): were it removed, a process could lock the old file while another locks a new one, and
 //! both would believe they own the folder.
+//!
+//! `--force` removes only what the tools wrote ([`crate::owned`]): the folder must be the
+//! tool's (its marker `.chutesweep.json`, or, for a folder written before the marker
+//! existed, a `manifest.json`, `fit.json` or `.parts/state.json` that the tools wrote) and
+//! hold nothing else; otherwise it is refused whole, naming what else it holds, and nothing
+//! is deleted. `sweep merge --out` follows the same rule ([`claim_merge_output`]), so a merge
+//! never writes its manifest beside a user's files.
 
 use crate::error::{Error, IoContext, Result};
+use crate::owned::{self, Marker, Name, Role, MARKER};
 use crate::study::InputError;
 use serde::{Deserialize, Serialize};
 use std::fs::{File, OpenOptions, TryLockError};
@@ -22,7 +30,7 @@ use std::io::{Read, Seek, Write};
 use std::path::{Path, PathBuf};
 
 /// The lock file's name inside an output folder.
-pub const LOCK_FILE: &str = ".chutesweep.lock";
+pub const LOCK_FILE: &str = owned::LOCK_FILE;
 
 /// What a tool's output folder looks like, for the new / resume / force rule.
 #[derive(Debug, Clone, Copy)]
@@ -35,6 +43,12 @@ pub struct Kind {
     pub work: &'static str,
     /// The file a finished run leaves (`manifest.json`, `fit.json`).
     pub finished: &'static str,
+    /// What the folder's marker calls it ("study", "calibration").
+    pub marker: &'static str,
+    /// Every name the tools write in it.
+    pub names: &'static [Name],
+    /// Whether an unmarked folder (written before the marker existed) is one.
+    pub is_legacy: fn(&Path) -> bool,
 }
 
 /// The output folder of `sweep STUDY`.
@@ -43,6 +57,9 @@ pub const STUDY: Kind = Kind {
     run: "run",
     work: ".parts",
     finished: "manifest.json",
+    marker: "study",
+    names: owned::STUDY_NAMES,
+    is_legacy: owned::is_legacy_study,
 };
 
 /// The output folder of `fit FILE`.
@@ -51,6 +68,9 @@ pub const CALIBRATION: Kind = Kind {
     run: "calibration",
     work: ".fit",
     finished: "fit.json",
+    marker: "calibration",
+    names: owned::CALIBRATION_NAMES,
+    is_legacy: owned::is_legacy_calibration,
 };
 
 /// What the command line asked for.
@@ -219,21 +239,92 @@ fn record_holder(file: &mut File) -> std::io::Result<()> {
     file.flush()
 }
 
-/// The entries of `dir` other than the lock file.
+/// The entries of `dir` other than the lock file and the marker.
 fn contents(dir: &Path) -> Result<Vec<PathBuf>> {
     let entries = std::fs::read_dir(dir).on(dir, "read")?;
     let mut out = Vec::new();
     for entry in entries {
         let entry = entry.on(dir, "read")?;
-        if entry.file_name() != LOCK_FILE {
+        if entry.file_name() != LOCK_FILE && entry.file_name() != MARKER {
             out.push(entry.path());
         }
     }
     Ok(out)
 }
 
+/// Whether `dir` holds nothing but its lock file and marker (and a temporary of the marker
+/// that a kill while it was written left).
+fn holds_nothing(dir: &Path) -> Result<bool> {
+    Ok(contents(dir)?.iter().all(|p| {
+        p.file_name()
+            .and_then(|n| n.to_str())
+            .and_then(|n| n.strip_prefix(MARKER))
+            .is_some_and(|rest| rest.ends_with(".tmp") && p.is_file())
+    }))
+}
+
+/// Whose a folder is, by its marker or (written before the marker existed) its files.
+#[derive(Debug, Clone, PartialEq, Eq)]
+enum Owner {
+    /// Its marker says it is a `kind` folder.
+    Marked,
+    /// No marker, but a manifest (or state, or fit report) that the tools wrote.
+    Legacy,
+    /// Its marker says it is another kind's ("calibration" for a study).
+    OtherKind(String),
+    /// Nothing says it is the tools'.
+    Unknown,
+}
+
+fn owner(dir: &Path, kind: &Kind) -> Owner {
+    match Marker::read(dir) {
+        Some(m) if m.kind == kind.marker => Owner::Marked,
+        Some(m) => Owner::OtherKind(m.kind),
+        None if (kind.is_legacy)(dir) => Owner::Legacy,
+        None => Owner::Unknown,
+    }
+}
+
+/// Whether `dir` is a `kind` folder: marked, or written before the marker by the tools, or
+/// holding only the tools' names around its work folder (a run killed before it wrote
+/// anything else). A file merely named like the tools' (`manifest.json`) does not count.
 fn is_ours(dir: &Path, kind: &Kind) -> bool {
-    dir.join(kind.finished).is_file() || dir.join(kind.work).is_dir()
+    match owner(dir, kind) {
+        Owner::Marked | Owner::Legacy => true,
+        Owner::OtherKind(_) => false,
+        Owner::Unknown => {
+            dir.join(kind.work).is_dir() && owned::foreign_entries(dir, kind.names).is_empty()
+        }
+    }
+}
+
+/// The refusal of `--force` (or `sweep merge --force`, `sweep slurm`) on a folder that is
+/// not `kind`'s or holds anything the tools did not write; `None` when it may go ahead.
+fn force_refusal(dir: &Path, kind: &Kind, flag: &str) -> Option<String> {
+    let shown = dir.display();
+    let (marker, what) = (MARKER, kind.what);
+    match owner(dir, kind) {
+        Owner::Marked | Owner::Legacy => {}
+        Owner::OtherKind(other) => {
+            return Some(format!(
+                "{shown}: {flag}: the folder holds a {other} output, not a {what} one; refusing to delete it"
+            ))
+        }
+        Owner::Unknown => {
+            return Some(format!(
+                "{shown}: {flag}: the folder is not a {what} output (no {marker}, and no {} or {} that chutesweep wrote); refusing to delete it",
+                kind.finished, kind.work
+            ))
+        }
+    }
+    let foreign = owned::foreign_entries(dir, kind.names);
+    (!foreign.is_empty()).then(|| {
+        format!(
+            "{shown}: {flag}: refusing to delete the folder: it holds {} chutesweep did not write: {}; move them out (or choose another folder) and try again",
+            if foreign.len() == 1 { "an entry" } else { "entries" },
+            owned::shown(&foreign)
+        )
+    })
 }
 
 /// Checks the new / resume / force rule against what `dir` holds now; `Ok(true)` when the
@@ -249,24 +340,30 @@ fn check_rule(dir: &Path, intent: Intent, kind: &Kind) -> Result<bool> {
         ))
         .into());
     }
-    if contents(dir)?.is_empty() {
+    if holds_nothing(dir)? {
         return Ok(false);
     }
     match intent {
-        Intent::New => Err(InputError::new(format!(
+        Intent::New if is_ours(dir, kind) => Err(InputError::new(format!(
             "{}: the output folder exists; use --resume to continue it or --force to replace it",
             dir.display()
         ))
         .into()),
-        Intent::Force if !is_ours(dir, kind) => Err(InputError::new(format!(
-            "{}: --force: the folder is not a {} output (no {} or {}); refusing to delete it",
+        Intent::New => Err(InputError::new(format!(
+            "{}: the output folder exists and is not a {} output (it holds {}); choose another --out",
             dir.display(),
             kind.what,
-            kind.finished,
-            kind.work
+            owned::shown(&owned::foreign_entries(dir, kind.names))
         ))
         .into()),
-        Intent::Resume if !is_ours(dir, kind) => Err(InputError::new(format!(
+        Intent::Force => match force_refusal(dir, kind, "--force") {
+            Some(why) => Err(InputError::new(why).into()),
+            None => Ok(true),
+        },
+        // Resuming deletes nothing of the user's: a folder of the tools' own names with
+        // its work folder is resumed even without a marker (a kill before anything else).
+        Intent::Resume if is_ours(dir, kind) => Ok(true),
+        Intent::Resume => Err(InputError::new(format!(
             "{}: --resume: no interrupted {} here (no {} or {})",
             dir.display(),
             kind.run,
@@ -274,14 +371,35 @@ fn check_rule(dir: &Path, intent: Intent, kind: &Kind) -> Result<bool> {
             kind.finished
         ))
         .into()),
-        Intent::Force | Intent::Resume => Ok(true),
     }
+}
+
+/// Marks `dir` as a `kind` folder (when it is not already).
+fn mark(dir: &Path, kind: &Kind) -> Result<()> {
+    if Marker::read(dir).is_some_and(|m| m.kind == kind.marker) {
+        return Ok(());
+    }
+    Marker::new(kind.marker, Vec::new()).write(dir)
+}
+
+/// Removes `entries` (files or folders, never following a symlink).
+fn remove_all(entries: &[PathBuf]) -> Result<()> {
+    for entry in entries {
+        let removed = if entry.is_dir() && !entry.is_symlink() {
+            std::fs::remove_dir_all(entry)
+        } else {
+            std::fs::remove_file(entry)
+        };
+        removed.on(entry, "remove")?;
+    }
+    Ok(())
 }
 
 /// Claims `dir` as the output folder of one run: applies the new / resume / force rule,
 /// takes the folder's lock for as long as the result lives, and with `--force` empties the
-/// folder (all but the lock file). Nothing is created or removed when the rule refuses; a
-/// folder another process holds is refused at once ([`Error::Busy`], exit 2).
+/// folder (all but the lock file and the marker; every entry checked to be the tools' own
+/// first). Nothing is created or removed when the rule refuses; a folder another process
+/// holds is refused at once ([`Error::Busy`], exit 2). The folder is marked as `kind`'s.
 ///
 /// With [`Found::Earlier`] the caller checks that what it found is its own to resume.
 pub fn claim(dir: &Path, intent: Intent, kind: &Kind) -> Result<Claimed> {
@@ -300,19 +418,13 @@ pub fn claim(dir: &Path, intent: Intent, kind: &Kind) -> Result<Claimed> {
     }
     let found = match (intent, something) {
         (Intent::Force, true) => {
-            for entry in contents(dir)? {
-                let removed = if entry.is_dir() && !entry.is_symlink() {
-                    std::fs::remove_dir_all(&entry)
-                } else {
-                    std::fs::remove_file(&entry)
-                };
-                removed.on(&entry, "remove")?;
-            }
+            remove_all(&contents(dir)?)?;
             Found::Nothing
         }
         (Intent::Resume, true) => Found::Earlier,
         _ => Found::Nothing,
     };
+    mark(dir, kind)?;
     Ok(Claimed {
         lock: FolderLock {
             dir: dir.to_path_buf(),
@@ -365,9 +477,73 @@ pub fn lock_existing(dir: &Path, access: Access, kind: &Kind) -> Result<Option<F
     }))
 }
 
-/// Locks `dir` for writing into it, creating it if missing (`sweep merge --out`): no rule,
-/// the caller decides what may be replaced.
-pub fn lock_for_writing(dir: &Path) -> Result<FolderLock> {
+/// The output folder of `sweep merge --out`, claimed by [`claim_merge_output`].
+#[derive(Debug)]
+pub struct MergeOutput {
+    /// The lock, held until this is dropped.
+    pub lock: FolderLock,
+    /// Whether the merge created the folder (so a failed merge removes it again).
+    pub created: bool,
+}
+
+/// The rule of `sweep merge --out DIR`: DIR is new, empty or a study folder; a study folder
+/// holding results (tables, summary, report, ...) needs `--force`, which removes them and
+/// keeps a cluster job's files (`slurm/`, `shards/`: its inputs), and is refused when the
+/// folder holds anything the tools did not write. A folder of other files is refused, so no
+/// merge writes its manifest beside them.
+fn check_merge_rule(dir: &Path, force: bool) -> Result<Vec<PathBuf>> {
+    if !dir.exists() || holds_nothing(dir)? {
+        return Ok(Vec::new());
+    }
+    if !dir.is_dir() {
+        return Err(Error::input(format!(
+            "{}: the output path exists and is not a folder",
+            dir.display()
+        )));
+    }
+    if let Owner::OtherKind(other) = owner(dir, &STUDY) {
+        return Err(Error::input(format!(
+            "{}: --out: the folder holds a {other} output, not a study's; merge into another folder",
+            dir.display()
+        )));
+    }
+    if !is_ours(dir, &STUDY) {
+        return Err(Error::input(format!(
+            "{}: --out: the folder holds files chutesweep did not write ({}); merge into a new or empty folder, or one of chutesweep's",
+            dir.display(),
+            owned::shown(&owned::foreign_entries(dir, STUDY.names))
+        )));
+    }
+    let results = owned::entries_with_role(dir, STUDY.names, Role::Result);
+    if !force {
+        if results.is_empty() {
+            return Ok(Vec::new());
+        }
+        let names: Vec<String> = results
+            .iter()
+            .map(|p| {
+                p.file_name()
+                    .unwrap_or_default()
+                    .to_string_lossy()
+                    .into_owned()
+            })
+            .collect();
+        return Err(Error::input(format!(
+            "{}: holds merged tables already (runs.parquet or runs/) or other results ({}); use --force to replace them",
+            dir.display(),
+            owned::shown(&names)
+        )));
+    }
+    if let Some(why) = force_refusal(dir, &STUDY, "--force") {
+        return Err(Error::input(why));
+    }
+    Ok(results)
+}
+
+/// Locks `dir` for `sweep merge --out`, creating it if missing, under the rule of
+/// [`check_merge_rule`] (checked before anything is created, and again under the lock);
+/// with `force`, the earlier results are removed. The folder is marked as a study's.
+pub fn claim_merge_output(dir: &Path, force: bool) -> Result<MergeOutput> {
     if dir.exists() && !dir.is_dir() {
         return Err(InputError::new(format!(
             "{}: the output path exists and is not a folder",
@@ -375,15 +551,64 @@ pub fn lock_for_writing(dir: &Path) -> Result<FolderLock> {
         ))
         .into());
     }
+    if !dir.join(LOCK_FILE).is_file() {
+        check_merge_rule(dir, force)?;
+    }
+    let created = !dir.exists();
     std::fs::create_dir_all(dir).on(dir, "create")?;
     let mut file = lock_file(dir, true, true)?;
-    if let Some(f) = file.as_mut() {
-        record_holder(f).on(&dir.join(LOCK_FILE), "write")?;
-    }
-    Ok(FolderLock {
+    let claimed = (|| {
+        let results = check_merge_rule(dir, force)?;
+        if let Some(f) = file.as_mut() {
+            record_holder(f).on(&dir.join(LOCK_FILE), "write")?;
+        }
+        remove_all(&results)?;
+        mark(dir, &STUDY)
+    })();
+    let lock = FolderLock {
         dir: dir.to_path_buf(),
         _file: file,
-    })
+    };
+    match claimed {
+        Ok(()) => Ok(MergeOutput { lock, created }),
+        Err(e) => {
+            if created {
+                abandon(lock);
+            }
+            Err(e)
+        }
+    }
+}
+
+/// Removes a folder this process created and holds, after what it was for failed: only the
+/// tools' own files can be in it.
+pub fn abandon(lock: FolderLock) {
+    let dir = lock.dir.clone();
+    if owned::foreign_entries(&dir, STUDY.names).is_empty() {
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+    drop(lock);
+}
+
+/// Checks that `dir` may hold a `sweep slurm` job (new, empty, or a study folder holding
+/// only the tools' files: its merge job runs `sweep merge --force` into it), without writing.
+pub fn check_job_folder(dir: &Path) -> std::result::Result<(), InputError> {
+    if !dir.is_dir() || holds_nothing(dir).unwrap_or(true) {
+        return Ok(());
+    }
+    match force_refusal(dir, &STUDY, "sweep slurm") {
+        Some(why) => Err(InputError::new(format!(
+            "{why} (the job's merge runs `sweep merge --force` into it)"
+        ))),
+        None => Ok(()),
+    }
+}
+
+/// Marks `dir` (created if missing) as a study folder: `sweep slurm`, before it writes
+/// the job's files.
+pub fn mark_study_folder(dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).on(dir, "create")?;
+    mark(dir, &STUDY)
 }
 
 #[cfg(test)]
@@ -394,6 +619,42 @@ mod tests {
     fn message(e: Error) -> String {
         assert!(e.is_users(), "{} is the user's to fix", e.chain());
         e.to_string()
+    }
+
+    /// A `manifest.json` as `sweep` writes it (the fields the ownership test reads).
+    const MANIFEST: &str = r#"{"tool": "chutesweep", "version": "0.1.0", "study": "[study]\nname = \"x\"\n", "study_sha256": "0123456789abcdef0123456789abcdef0123456789abcdef0123456789abcdef"}"#;
+
+    fn write(dir: &Path, files: &[&str]) {
+        for f in files {
+            let path = dir.join(f);
+            std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+            std::fs::write(
+                &path,
+                if f.ends_with("manifest.json") {
+                    MANIFEST
+                } else {
+                    "x"
+                },
+            )
+            .unwrap();
+        }
+    }
+
+    /// Every entry under `dir`, relative, sorted.
+    fn tree(dir: &Path) -> Vec<String> {
+        let mut out = Vec::new();
+        let mut stack = vec![dir.to_path_buf()];
+        while let Some(d) = stack.pop() {
+            for e in std::fs::read_dir(&d).unwrap().flatten() {
+                let p = e.path();
+                out.push(p.strip_prefix(dir).unwrap().display().to_string());
+                if p.is_dir() && !p.is_symlink() {
+                    stack.push(p);
+                }
+            }
+        }
+        out.sort();
+        out
     }
 
     #[test]
@@ -421,7 +682,7 @@ mod tests {
         let root = tempfile::tempdir().unwrap();
         let dir = root.path().join("out");
         drop(claim(&dir, Intent::New, &STUDY).unwrap());
-        std::fs::write(dir.join("manifest.json"), "{}").unwrap();
+        std::fs::write(dir.join("manifest.json"), MANIFEST).unwrap();
         let a = lock_existing(&dir, Access::Read, &STUDY).unwrap().unwrap();
         let b = lock_existing(&dir, Access::Read, &STUDY).unwrap().unwrap();
         let m = message(claim(&dir, Intent::Force, &STUDY).unwrap_err());
@@ -445,15 +706,11 @@ mod tests {
         };
         let before = inode(&dir.join(LOCK_FILE));
         std::fs::create_dir_all(dir.join(".parts/runs")).unwrap();
-        std::fs::write(dir.join("manifest.json"), "{}").unwrap();
-        std::fs::write(dir.join("runs.parquet"), "x").unwrap();
+        write(&dir, &["manifest.json", "runs.parquet"]);
         let claimed = claim(&dir, Intent::Force, &STUDY).unwrap();
         assert_eq!(claimed.found, Found::Nothing);
-        let left: Vec<_> = std::fs::read_dir(&dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name())
-            .collect();
-        assert_eq!(left, vec![std::ffi::OsString::from(LOCK_FILE)]);
+        // The lock file and the marker that says the folder is the tools'.
+        assert_eq!(tree(&dir), vec![MARKER, LOCK_FILE]);
         assert_eq!(
             inode(&dir.join(LOCK_FILE)),
             before,
@@ -471,9 +728,10 @@ mod tests {
         std::fs::create_dir_all(&foreign).unwrap();
         std::fs::write(foreign.join("thesis.tex"), "x").unwrap();
         for (intent, expected) in [
+            // --force would refuse it: not suggested.
             (
                 Intent::New,
-                "use --resume to continue it or --force to replace it",
+                "exists and is not a chutesweep output (it holds thesis.tex); choose another --out",
             ),
             (Intent::Force, "refusing to delete it"),
             (Intent::Resume, "no interrupted run here"),
@@ -485,6 +743,7 @@ mod tests {
             !foreign.join(LOCK_FILE).exists(),
             "a lock file in a foreign folder"
         );
+        assert_eq!(tree(&foreign), vec!["thesis.tex"], "nothing created");
         assert!(lock_existing(&foreign, Access::Write, &STUDY)
             .unwrap()
             .is_none());
@@ -501,5 +760,194 @@ mod tests {
             claim(&empty, Intent::Resume, &CALIBRATION).unwrap().found,
             Found::Nothing
         );
+    }
+
+    /// `--force` removes only what the tools wrote: a folder holding anything else is
+    /// refused whole, naming up to five of its other entries, and nothing is deleted.
+    #[test]
+    fn force_refuses_a_folder_holding_anything_the_tools_did_not_write() {
+        let root = tempfile::tempdir().unwrap();
+        let ours = [
+            "manifest.json",
+            "runs.parquet",
+            "summary.json",
+            "report/report.md",
+        ];
+        for (what, extra, named) in [
+            ("a user's notes", vec!["notes.txt"], "notes.txt"),
+            ("an analysis folder", vec!["analysis/fit.py"], "analysis/"),
+            (
+                "a file named like ours inside a folder of theirs",
+                vec!["analysis/runs.parquet"],
+                "analysis/",
+            ),
+            (
+                "a note inside the report",
+                vec!["report/notes.md"],
+                "report/notes.md",
+            ),
+            (
+                "a file inside a dataset folder",
+                vec!["runs/part-00000.parquet", "runs/readme.txt"],
+                "runs/readme.txt",
+            ),
+            (
+                "seven files",
+                vec!["a", "b", "c", "d", "e", "f", "g"],
+                "a, b, c, d, e and 2 more",
+            ),
+        ] {
+            let dir = root.path().join(what.replace(' ', "-"));
+            drop(claim(&dir, Intent::New, &STUDY).unwrap());
+            write(&dir, &ours);
+            write(&dir, &extra);
+            let before = tree(&dir);
+            let m = message(claim(&dir, Intent::Force, &STUDY).unwrap_err());
+            assert!(
+                m.contains("--force: refusing to delete the folder"),
+                "{what}: {m}"
+            );
+            assert!(m.contains(named), "{what}: {m}");
+            assert_eq!(tree(&dir), before, "{what}: something was deleted");
+        }
+        // A symlink is never the tools', whatever its name (and what it points to stays).
+        let dir = root.path().join("linked");
+        drop(claim(&dir, Intent::New, &STUDY).unwrap());
+        write(&dir, &ours);
+        write(root.path(), &["precious/data.csv"]);
+        std::os::unix::fs::symlink(root.path().join("precious"), dir.join("trajectories")).unwrap();
+        let m = message(claim(&dir, Intent::Force, &STUDY).unwrap_err());
+        assert!(m.contains("trajectories (a symbolic link)"), "{m}");
+        assert!(root.path().join("precious/data.csv").is_file());
+    }
+
+    /// A folder is the tools' by its marker, or (written before the marker existed) by a
+    /// manifest the tools wrote; a file merely named `manifest.json` does not make it so.
+    #[test]
+    fn a_folder_is_the_tools_by_its_marker_or_its_own_manifest() {
+        let root = tempfile::tempdir().unwrap();
+        // A web app's folder: its manifest.json is not ours.
+        let app = root.path().join("app");
+        std::fs::create_dir_all(&app).unwrap();
+        std::fs::write(
+            app.join("manifest.json"),
+            r#"{"name": "My app", "start_url": "/"}"#,
+        )
+        .unwrap();
+        std::fs::write(app.join("index.html"), "<html>").unwrap();
+        for intent in [Intent::Force, Intent::Resume, Intent::New] {
+            assert!(claim(&app, intent, &STUDY).is_err(), "{intent:?}");
+        }
+        let m = message(claim(&app, Intent::Force, &STUDY).unwrap_err());
+        assert!(m.contains("is not a chutesweep output"), "{m}");
+        assert_eq!(
+            tree(&app),
+            vec!["index.html", "manifest.json"],
+            "nothing created or deleted"
+        );
+        // Alone, it still is not ours.
+        std::fs::remove_file(app.join("index.html")).unwrap();
+        assert!(claim(&app, Intent::Force, &STUDY).is_err());
+        assert_eq!(tree(&app), vec!["manifest.json"]);
+        // A folder written before the marker: its manifest is ours, so --force replaces it.
+        let old = root.path().join("old");
+        write(
+            &old,
+            &["manifest.json", "runs.parquet", ".parts/state.json"],
+        );
+        drop(claim(&old, Intent::Force, &STUDY).unwrap());
+        assert_eq!(tree(&old), vec![MARKER, LOCK_FILE]);
+        // A calibration's folder is not a study's, and the other way round.
+        let cal = root.path().join("cal");
+        drop(claim(&cal, Intent::New, &CALIBRATION).unwrap());
+        write(&cal, &["fit.json", "best.toml", "evaluations.parquet"]);
+        let m = message(claim(&cal, Intent::Force, &STUDY).unwrap_err());
+        assert!(
+            m.contains("holds a calibration output, not a chutesweep one"),
+            "{m}"
+        );
+        write(
+            &cal,
+            &[
+                "posterior.parquet",
+                "posterior-corner.png",
+                ".fit/evaluations.jsonl",
+            ],
+        );
+        drop(claim(&cal, Intent::Force, &CALIBRATION).unwrap());
+        assert_eq!(tree(&cal), vec![MARKER, LOCK_FILE]);
+    }
+
+    /// `sweep merge --out`: a folder of other files is refused (no manifest is written
+    /// beside them); results need --force, which keeps a cluster job's scripts and shards.
+    #[test]
+    fn a_merge_output_is_new_empty_or_a_study_folder() {
+        let root = tempfile::tempdir().unwrap();
+        let mine = root.path().join("mine");
+        write(&mine, &["thesis.tex"]);
+        for force in [false, true] {
+            let m = message(claim_merge_output(&mine, force).unwrap_err());
+            assert!(
+                m.contains("holds files chutesweep did not write (thesis.tex)"),
+                "{m}"
+            );
+        }
+        assert_eq!(tree(&mine), vec!["thesis.tex"]);
+        let job = root.path().join("job");
+        write(
+            &job,
+            &[
+                "slurm/array.sbatch",
+                "slurm/logs/1_0.out",
+                "shards/0/manifest.json",
+                "shards/0/runs.parquet",
+            ],
+        );
+        mark_study_folder(&job).unwrap();
+        let out = claim_merge_output(&job, false).unwrap();
+        assert!(!out.created);
+        drop(out);
+        write(
+            &job,
+            &[
+                "runs.parquet",
+                "manifest.json",
+                "summary.json",
+                "report/report.md",
+                "view.html",
+            ],
+        );
+        let m = message(claim_merge_output(&job, false).unwrap_err());
+        assert!(m.contains("use --force to replace them"), "{m}");
+        drop(claim_merge_output(&job, true).unwrap());
+        assert_eq!(
+            tree(&job),
+            vec![
+                MARKER,
+                LOCK_FILE,
+                "shards",
+                "shards/0",
+                "shards/0/manifest.json",
+                "shards/0/runs.parquet",
+                "slurm",
+                "slurm/array.sbatch",
+                "slurm/logs",
+                "slurm/logs/1_0.out",
+            ]
+        );
+        write(&job, &["README"]);
+        let m = message(claim_merge_output(&job, true).unwrap_err());
+        assert!(m.contains("README"), "{m}");
+        let m = check_job_folder(&job).unwrap_err().to_string();
+        assert!(
+            m.contains("README") && m.contains("sweep merge --force"),
+            "{m}"
+        );
+        // A merge into a new folder creates it; abandoning it removes it.
+        let fresh = root.path().join("fresh");
+        let out = claim_merge_output(&fresh, false).unwrap();
+        assert!(out.created);
+        abandon(out.lock);
+        assert!(!fresh.exists());
     }
 }

@@ -5,7 +5,7 @@
 //! (Parquet parts) -> [`dataset`] (final tables, one file or a partitioned dataset) ->
 //! [`indices`] (Sobol/Morris, streamed, with the estimators of the `design` crate) and
 //! [`manifest`]. [`summary`] says what a finished study found; [`folder`] keeps one writer
-//! per output folder; [`console`] prints without panicking on a closed pipe; [`error`] is the
+//! per output folder and [`owned`] names what the tools write in one; [`console`] prints without panicking on a closed pipe; [`error`] is the
 //! one error type of this crate and of the `report`, `fit` and `cli` crates (its variant
 //! decides the exit code).
 #![warn(missing_docs)]
@@ -21,6 +21,7 @@ pub mod manifest;
 pub mod merge;
 pub mod metrics;
 pub mod output;
+pub mod owned;
 pub mod paths;
 pub mod plan;
 pub mod runner;

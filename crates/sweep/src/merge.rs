@@ -8,8 +8,8 @@
 //! sensitivity indices are computed from the merged table in passes (`indices`).
 
 use crate::dataset::{self, LayoutChoice, Table, TableWriter, RUNS, TRAJECTORIES};
-use crate::error::{Error, IoContext, Result};
-use crate::folder::{lock_existing, lock_for_writing, Access, STUDY};
+use crate::error::{Error, Result};
+use crate::folder::{abandon, claim_merge_output, lock_existing, Access, STUDY};
 use crate::indices;
 use crate::manifest::{Attempt, Manifest, ShardInfo};
 use crate::output::{design_metadata, metadata_of};
@@ -31,6 +31,8 @@ struct ShardSummary {
     ok: usize,
     failed: usize,
     planned_in_shard: usize,
+    first_run_id: usize,
+    end_run_id: usize,
     threads: usize,
 }
 
@@ -47,6 +49,19 @@ pub fn merge(
     let clock = std::time::Instant::now();
     if shard_dirs.is_empty() {
         return Err(Error::input("merge: no shard folders given"));
+    }
+    // --out among the shards would be read and rewritten at once.
+    if let Ok(out) = std::fs::canonicalize(out_dir) {
+        if let Some(same) = shard_dirs
+            .iter()
+            .find(|d| std::fs::canonicalize(d).is_ok_and(|d| d == out))
+        {
+            return Err(Error::input(format!(
+                "merge: --out {} is also one of the shard folders given ({}); merge into another folder",
+                out_dir.display(),
+                same.display()
+            )));
+        }
     }
     let mut first: Option<Manifest> = None;
     let mut shards: Vec<ShardSummary> = Vec::with_capacity(shard_dirs.len());
@@ -71,6 +86,8 @@ pub fn merge(
             ok: m.ok,
             failed: m.failed,
             planned_in_shard: m.planned_in_shard,
+            first_run_id: m.shard.first_run_id,
+            end_run_id: m.shard.end_run_id,
             threads: m.threads,
         });
         first.get_or_insert(m);
@@ -147,20 +164,27 @@ pub fn merge(
             shards.len()
         )));
     }
-    let _out_lock = lock_for_writing(out_dir)?;
-    if !force && Table::find(out_dir, RUNS).ok().flatten().is_some() {
-        return Err(Error::input(format!(
-            "{}: holds merged tables already (runs.parquet or runs/); use --force to replace them",
-            out_dir.display()
-        )));
-    }
-    // From here the folder is being rewritten: a manifest left from an earlier merge must not
-    // vouch for tables that are not its own if this one is interrupted.
-    let stale = out_dir.join("manifest.json");
-    if stale.is_file() {
-        std::fs::remove_file(&stale).on(&stale, "remove")?;
-    }
+    // The folder is new, empty or a study folder (with --force, its earlier results are
+    // gone now); one that merge created is removed again if the merge fails.
+    let out = claim_merge_output(out_dir, force)?;
     dataset::remove_temporaries(out_dir)?;
+    let merged = write_merged(&first, &shards, out_dir, layout, started, clock);
+    if merged.is_err() && out.created {
+        abandon(out.lock);
+    }
+    merged
+}
+
+/// Writes the merged tables, summary and manifest of `shards` (checked, in shard order) into
+/// `out_dir`, which this process holds.
+fn write_merged(
+    first: &Manifest,
+    shards: &[ShardSummary],
+    out_dir: &Path,
+    layout: LayoutChoice,
+    started: SystemTime,
+    clock: std::time::Instant,
+) -> Result<RunCounts> {
     let layout = layout.resolve(first.planned);
     let metadata = |table: &str| {
         let mut m = metadata_of(&first.study_name, &first.study_sha256, table);
@@ -173,9 +197,41 @@ pub fn merge(
         .collect::<Result<Vec<_>>>()?;
     let empty = runs[0].empty()?;
     let mut writer = TableWriter::new(out_dir, RUNS, layout, metadata("runs"), empty)?;
-    for table in &runs {
+    for (table, shard) in runs.iter().zip(shards) {
+        // Each shard must hold its own run_ids, once each and in order: said of the shard,
+        // not of the merged table being written.
+        let mut next = shard.first_run_id as u64;
         for batch in table.batches(None, dataset::BATCH_ROWS) {
-            writer.push(batch?)?;
+            let batch = batch?;
+            let ids = batch.column("run_id")?.u64()?;
+            if let Some((found, expected)) = ids
+                .iter()
+                .zip(next..)
+                .find(|(id, expected)| *id != Some(*expected))
+            {
+                return Err(Error::input(format!(
+                    "{}: shard {}/{} should hold run_ids {}..{} in order, but its {} has run_id {} where {expected} belongs; rerun that shard with --force",
+                    shard.dir.display(),
+                    shard.index,
+                    shard.count,
+                    shard.first_run_id,
+                    shard.end_run_id,
+                    table.path.file_name().unwrap_or_default().to_string_lossy(),
+                    found.map_or("null".to_string(), |f| f.to_string())
+                )));
+            }
+            next += ids.len() as u64;
+            writer.push(batch)?;
+        }
+        if next != shard.end_run_id as u64 {
+            return Err(Error::input(format!(
+                "{}: shard {}/{} should hold run_ids {}..{}, but its runs table ends at {next}; rerun that shard with --force",
+                shard.dir.display(),
+                shard.index,
+                shard.count,
+                shard.first_run_id,
+                shard.end_run_id
+            )));
         }
     }
     // Checked before the rename: a wrong table never lands under its final name.

@@ -222,6 +222,9 @@ fn job_spec(study: &Study, args: &SlurmArgs) -> Result<JobSpec> {
             out_dir.display()
         )));
     }
+    // Its merge job runs `sweep merge --force` into the folder: refuse one that would make
+    // it fail at the end (another tool's, or holding other files) before anything is queued.
+    crate::folder::check_job_folder(&out_dir)?;
     check_existing_shards(&out_dir.join("shards"), args.tasks, &study.sha256)?;
     Ok(JobSpec {
         study_name: study.name().to_string(),
@@ -449,6 +452,7 @@ impl JobSpec {
 /// cannot be opened fails without a word).
 fn write_scripts(spec: &JobSpec) -> Result<Scripts> {
     let slurm_dir = spec.out_dir.join("slurm");
+    crate::folder::mark_study_folder(&spec.out_dir)?;
     for dir in [spec.logs(), spec.out_dir.join("shards")] {
         std::fs::create_dir_all(&dir).on(&dir, "create")?;
     }
