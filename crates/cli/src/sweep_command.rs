@@ -294,6 +294,13 @@ fn dispatch(command: Command) -> Result<ExitCode> {
                     outcome.dir.join("report.md").display()
                 );
             }
+            if !outcome.kept.is_empty() {
+                errln!(
+                    "note: kept what the report did not write in {}: {}",
+                    outcome.dir.display(),
+                    sweep::owned::shown(&outcome.kept)
+                );
+            }
             Ok(ExitCode::SUCCESS)
         }
     }

@@ -42,6 +42,8 @@ pub struct ReportOutcome {
     pub kind: ReportKind,
     /// Figures drawn (each as a PNG and an SVG).
     pub figures: usize,
+    /// Entries of `DIR/report` the report did not write and kept (relative to it).
+    pub kept: Vec<String>,
 }
 
 fn render_all(entries: &[Entry], staging: &Staging) -> Result<()> {
@@ -135,11 +137,12 @@ pub fn report(dir: &Path, with: &[PathBuf]) -> Result<ReportOutcome> {
             entries.len()
         }
     };
-    let out = staging.finish()?;
+    let (out, kept) = staging.finish()?;
     drop(locks);
     Ok(ReportOutcome {
         dir: out,
         kind,
         figures,
+        kept,
     })
 }
