@@ -195,6 +195,109 @@ fn resume_refuses_a_changed_study() {
     );
 }
 
+/// A folder holds what it holds: a finished shard resumed as the whole study (or as
+/// another shard) is refused, naming what it is, instead of "already complete" with half
+/// the runs; the same for an interrupted shard, and for a whole study resumed as a shard.
+#[test]
+fn resume_refuses_a_folder_of_another_shard() {
+    let tmp = workspace();
+    let cwd = tmp.path();
+    write(
+        &cwd.join("small.toml"),
+        &STUDY.replace("samples = 600", "samples = 8"),
+    );
+    let run_small = |out: &str, extra: &[&str]| {
+        let mut args = vec!["small.toml", "--out", out, "--quiet"];
+        args.extend_from_slice(extra);
+        sweep(cwd, &args)
+    };
+    for (out, shard) in [("s1", "1/2"), ("whole", "")] {
+        let extra: Vec<&str> = if shard.is_empty() {
+            vec![]
+        } else {
+            vec!["--shard", shard]
+        };
+        let o = run_small(out, &extra);
+        assert_eq!(o.status.code(), Some(0), "{}", describe(&o));
+    }
+    let before = std::fs::read(cwd.join("s1/runs.parquet")).unwrap();
+    for (out, asked, fragments) in [
+        (
+            "s1",
+            vec![],
+            vec![
+                "holds shard 1/2 (run_ids 4..8), not the whole study",
+                "sweep merge",
+            ],
+        ),
+        (
+            "s1",
+            vec!["--shard", "0/2"],
+            vec![
+                "holds shard 1/2 (run_ids 4..8), not shard 0/2",
+                "--shard 1/2",
+            ],
+        ),
+        (
+            "s1",
+            vec!["--shard", "1/3"],
+            vec!["holds shard 1/2", "not shard 1/3"],
+        ),
+        (
+            "whole",
+            vec!["--shard", "0/2"],
+            vec!["holds the whole study (run_ids 0..8), not shard 0/2"],
+        ),
+    ] {
+        let mut extra = vec!["--resume"];
+        extra.extend(asked.iter().copied());
+        let o = run_small(out, &extra);
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(
+            o.status.code(),
+            Some(2),
+            "{out} {asked:?}: {}",
+            describe(&o)
+        );
+        assert!(!stderr.contains("already complete"), "{stderr}");
+        for f in fragments {
+            assert!(stderr.contains(f), "{out} {asked:?}: lacks {f:?}: {stderr}");
+        }
+    }
+    assert_eq!(std::fs::read(cwd.join("s1/runs.parquet")).unwrap(), before);
+    // The same shard is complete, as it was.
+    let o = run_small("s1", &["--resume", "--shard", "1/2"]);
+    assert_eq!(o.status.code(), Some(0), "{}", describe(&o));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("already complete"));
+    // An interrupted shard resumed as the whole study.
+    assert!(
+        start_and_kill(
+            cwd,
+            &[
+                "repro.toml",
+                "--out",
+                "k1",
+                "--quiet",
+                "--threads",
+                "1",
+                "--shard",
+                "1/2"
+            ],
+            &cwd.join("k1"),
+            1
+        ),
+        "the shard finished before the kill"
+    );
+    let o = sweep(cwd, &["repro.toml", "--out", "k1", "--resume", "--quiet"]);
+    assert_eq!(o.status.code(), Some(2), "{}", describe(&o));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains("the interrupted run was shard 1/2, not the whole study")
+            && stderr.contains("(1/2)"),
+        "{stderr}"
+    );
+}
+
 /// The files of `dir` whose names are final (no temporary suffix) must each be complete:
 /// readable, and runs.parquet holding every run.
 fn final_names_are_complete(dir: &Path) {
