@@ -177,6 +177,26 @@ fn table_with(from: &str, to: &str) -> String {
     text.replacen(from, to, 1)
 }
 
+/// The shipped hemisphere parachute with `from` replaced by `to`.
+fn hemisphere_with(from: &str, to: &str) -> String {
+    let text = std::fs::read_to_string(root().join("studies/parachutes/hemisphere.toml")).unwrap();
+    assert!(
+        text.contains(from),
+        "test bug: {from:?} not in hemisphere.toml"
+    );
+    text.replacen(from, to, 1)
+}
+
+/// A list study over the whole parachute file and the aerodynamic table (file-valued
+/// parameters), with `rows` appended.
+fn file_list(settings: &str, rows: &str) -> String {
+    sampled(
+        "list",
+        settings,
+        &format!("[[parameter]]\npath = \"parachute\"\n[[parameter]]\npath = \"parachute.aero.table\"\n{rows}"),
+    )
+}
+
 /// A study with sampler `sampler` (and `settings` lines in [study]) and `params` appended.
 fn sampled(sampler: &str, settings: &str, params: &str) -> String {
     study_with(params).replace(
@@ -449,6 +469,26 @@ fn catalogue() -> Vec<Case> {
             dgb_with("store_weight_lbf = 5.0", "store_weight_lbf = 9.0"),
             vec!["s.toml", "case.parachute.store_weight_lbf", "cannot outweigh"],
         ),
+        // A rigid body's principal moments obey I_axial <= 2 I_transverse (Landau &
+        // Lifshitz, Mechanics, section 32): 100 beside 36.5 slug ft^2 was accepted.
+        Case::side(
+            "axial inertia no rigid body has",
+            "parachutes/dgb.toml",
+            dgb_with("axial_inertia_slug_ft2 = 2.4", "axial_inertia_slug_ft2 = 100.0"),
+            vec!["s.toml", "case.parachute.mass.axial_inertia_slug_ft2", "more than twice the transverse inertia", "47.4"],
+        ),
+        Case::side(
+            "axial inertia just past a flat disc's",
+            "parachutes/dgb.toml",
+            dgb_with("axial_inertia_slug_ft2 = 2.4", "axial_inertia_slug_ft2 = 47.41"),
+            vec!["s.toml", "case.parachute.mass.axial_inertia_slug_ft2", "a flat disc has exactly twice"],
+        ),
+        Case::study(
+            "hemisphere with the inertias of no rigid body",
+            replaced("parachutes/dgb.toml", "parachutes/odd.toml"),
+            vec!["s.toml", "case.parachute.mass.axial_inertia_slug_ft2", "100 slug ft^2", "2 x 36.5 = 73"],
+        )
+        .with("parachutes/odd.toml", hemisphere_with("axial_inertia_slug_ft2 = 1.9", "axial_inertia_slug_ft2 = 100.0")),
         Case::side(
             "aero table and inline arrays (conflicting options)",
             "parachutes/dgb.toml",
@@ -503,6 +543,37 @@ fn catalogue() -> Vec<Case> {
             "parachutes/tables/dgb-aero.csv",
             "alpha,c_t,c_n\n0,1.34,0\n180,-0.3,0\n",
             vec!["dgb-aero.csv", "expected a header with columns alpha_deg, ct, cn"],
+        ),
+        Case::side(
+            "aero table with a misspelt moment column",
+            "parachutes/tables/dgb-aero.csv",
+            "alpha_deg,ct,cn,C_m\n0,1.34,0,0\n90,0.5,0.5,-0.1\n180,-0.3,0,0\n",
+            vec!["dgb-aero.csv", "line 1", "column \"C_m\" (column 4)", "nearest valid name is \"cm\""],
+        ),
+        Case::side(
+            "aero table with an upper-case moment column",
+            "parachutes/tables/dgb-aero.csv",
+            "# moment column in capitals\nalpha_deg,ct,cn,CM\n0,1.34,0,0\n90,0.5,0.5,-0.1\n180,-0.3,0,0\n",
+            vec!["dgb-aero.csv", "line 2", "\"CM\"", "nearest valid name is \"cm\"", "optionally cm, mach"],
+        ),
+        Case::side(
+            "aero table with a column named twice",
+            "parachutes/tables/dgb-aero.csv",
+            "alpha_deg,ct,cn,ct\n0,1.34,0,1.2\n90,0.5,0.5,0.4\n180,-0.3,0,-0.3\n",
+            vec!["dgb-aero.csv", "line 1", "column \"ct\" appears twice", "columns 2 and 4"],
+        ),
+        Case::side(
+            "aero table with a nameless column",
+            "parachutes/tables/dgb-aero.csv",
+            "alpha_deg,ct,cn,\n0,1.34,0,\n90,0.5,0.5,\n180,-0.3,0,\n",
+            vec!["dgb-aero.csv", "column 4 has no name"],
+        ),
+        // Mach 0.5 and 1.0 rows alternating: "found 1 row" of a 4-row file before.
+        Case::side(
+            "mach table with interleaved blocks",
+            "parachutes/tables/dgb-aero.csv",
+            "mach,alpha_deg,ct,cn\n0.5,0,1.34,0\n1.0,0,1.3,0\n0.5,180,-0.3,0\n1.0,180,-0.3,0\n",
+            vec!["dgb-aero.csv", "mach 0.5 appears in two separate blocks (rows 2 and 4)", "a block per Mach"],
         ),
         Case::side(
             "ragged aero table",
@@ -570,6 +641,18 @@ fn catalogue() -> Vec<Case> {
             vec!["wind.csv", "expected a header with columns altitude_ft, east_fps, north_fps"],
         )
         .with("wind.csv", "h,e,n\n0,0,0\n".into()),
+        Case::study(
+            "wind table with an unknown column",
+            table_wind_study(),
+            vec!["wind.csv", "line 2", "\"up\" (column 4)", "nearest valid name is \"up_fps\""],
+        )
+        .with("wind.csv", GOOD_WIND.replace("north_fps\n140000,0,0\n200000,50,-10\n250000,0,0", "north_fps,up\n140000,0,0,0\n200000,50,-10,1\n250000,0,0,0")),
+        Case::study(
+            "wind table with a column named twice",
+            table_wind_study(),
+            vec!["wind.csv", "column \"east_fps\" appears twice"],
+        )
+        .with("wind.csv", GOOD_WIND.replace("north_fps\n140000,0,0\n200000,50,-10\n250000,0,0", "east_fps\n140000,0,0,0\n200000,50,-10,1\n250000,0,0,0")),
         // ---- parameters and samplers ----
         Case::study(
             "unknown parameter path",
@@ -709,6 +792,44 @@ fn catalogue() -> Vec<Case> {
         )
         .with("rows.csv", "wind.amplitude_fps\n50.0\nfast\n".into()),
         Case::study(
+            "rows file with an unknown column",
+            sampled("list", "rows_file = \"rows.csv\"", "[[parameter]]\npath = \"wind.amplitude_fps\""),
+            vec!["s.toml", "study.rows_file", "rows.csv line 1", "\"wind.amplitude\" (column 1)", "nearest valid name is \"wind.amplitude_fps\""],
+        )
+        .with("rows.csv", "wind.amplitude\n50.0\n".into()),
+        Case::study(
+            "rows file with a column named twice",
+            sampled("list", "rows_file = \"rows.csv\"", "[[parameter]]\npath = \"wind.amplitude_fps\""),
+            vec!["s.toml", "study.rows_file", "rows.csv", "line 1", "\"wind.amplitude_fps\" appears twice"],
+        )
+        .with("rows.csv", "wind.amplitude_fps,wind.amplitude_fps\n50.0,60.0\n".into()),
+        // File-valued parameters in a list: each row's files are read and checked as a
+        // grid's values are (a missing one passed validate before).
+        Case::study(
+            "list row naming a missing parachute",
+            file_list("", "[[row]]\nparachute = \"parachutes/dgb.toml\"\n\"parachute.aero.table\" = \"parachutes/tables/dgb-aero.csv\"\n[[row]]\nparachute = \"parachutes/gone.toml\"\n\"parachute.aero.table\" = \"parachutes/tables/dgb-aero.csv\""),
+            vec!["s.toml", "row[1]", "gone.toml", "does not exist"],
+        ),
+        Case::study(
+            "list row naming a broken parachute",
+            file_list("", "[[row]]\nparachute = \"parachutes/broken.toml\"\n\"parachute.aero.table\" = \"parachutes/tables/dgb-aero.csv\""),
+            vec!["s.toml", "row[0]", "broken.toml", "line"],
+        )
+        .with("parachutes/broken.toml", dgb_with("[mass]", "[mass")),
+        Case::study(
+            "rows file naming a missing aero table",
+            file_list("rows_file = \"rows.csv\"", ""),
+            vec!["s.toml", "rows.csv line 3", "absent.csv", "does not exist"],
+        )
+        .with("rows.csv", "parachute,parachute.aero.table\nparachutes/dgb.toml,parachutes/tables/dgb-aero.csv\nparachutes/dgb.toml,parachutes/tables/absent.csv\n".into()),
+        Case::study(
+            "rows file naming a broken aero table",
+            file_list("rows_file = \"rows.csv\"", ""),
+            vec!["s.toml", "rows.csv line 2", "bad-aero.csv", "expected a number"],
+        )
+        .with("rows.csv", "parachute,parachute.aero.table\nparachutes/dgb.toml,parachutes/tables/bad-aero.csv\n".into())
+        .with("parachutes/tables/bad-aero.csv", table_with("10,1.31,0.160", "10,big,0.160")),
+        Case::study(
             "unknown metric",
             GOOD_CASE.replace(
                 "name = \"bad\"",
@@ -774,6 +895,54 @@ fn catalogue() -> Vec<Case> {
         ),
         Case::args("zero threads", vec!["--threads", "0"], vec!["--threads", "expected at least 1"]),
         Case::args(
+            "ten thousand threads",
+            vec!["--threads", "10000"],
+            vec!["--threads 10000", "expected at most", "per core", "CPU-bound"],
+        ),
+        Case {
+            name: "ten thousand threads for fit",
+            tool: Tool::Fit,
+            files: Vec::new(),
+            input: "f.toml",
+            args: vec!["--threads", "10000"],
+            validate: false,
+            expect: vec!["--threads 10000", "expected at most", "per core"],
+        },
+        Case {
+            name: "zero threads for fit",
+            tool: Tool::Fit,
+            files: Vec::new(),
+            input: "f.toml",
+            args: vec!["--threads", "0"],
+            validate: false,
+            expect: vec!["--threads", "expected at least 1"],
+        },
+        Case::study(
+            "study name of 300 characters",
+            replaced("name = \"bad\"", &format!("name = \"{}\"", "n".repeat(300))),
+            vec!["s.toml", "study.name", "a name of 300 characters; expected at most 128"],
+        ),
+        // --force and --resume into folders that are not the tools' (docs/reliability.md).
+        Case::args(
+            "force into a folder of a user's files",
+            vec!["--force"],
+            vec!["out", "--force", "not a chutesweep output", "refusing to delete it"],
+        )
+        .with("out/notes.txt", "mine".into()),
+        Case::args(
+            "force into a web app's folder",
+            vec!["--force"],
+            vec!["out", "--force", "not a chutesweep output"],
+        )
+        .with("out/manifest.json", "{\"name\": \"app\", \"start_url\": \"/\"}".into())
+        .with("out/index.html", "<html></html>".into()),
+        Case::args(
+            "resume in a web app's folder",
+            vec!["--resume"],
+            vec!["out", "--resume", "no interrupted run"],
+        )
+        .with("out/manifest.json", "{\"name\": \"app\"}".into()),
+        Case::args(
             "resume and force (conflicting options)",
             vec!["--resume", "--force"],
             vec!["--resume", "--force", "cannot be used with"],
@@ -806,6 +975,22 @@ fn catalogue() -> Vec<Case> {
             fit_with("max_evaluations = 5", "max_evaluations = 0"),
             vec!["f.toml", "fit.max_evaluations", "expected at least 1"],
         ),
+        Case::fit(
+            "a swarm too large to hold",
+            fit_with("solver = \"nelder-mead\"", "solver = \"particle-swarm\"\nparticles = 1000000000"),
+            vec!["f.toml", "fit.particles", "1000000000 is more than 10000", "in memory"],
+        ),
+        Case::fit(
+            "fit name of 300 characters",
+            fit_with("name = \"badfit\"", &format!("name = \"{}\"", "f".repeat(300))),
+            vec!["f.toml", "fit.name", "a name of 300 characters"],
+        ),
+        Case::fit(
+            "fit case with the inertias of no rigid body",
+            fit_with("parachutes/dgb.toml", "parachutes/odd.toml"),
+            vec!["f.toml", "case.parachute.mass.axial_inertia_slug_ft2", "more than twice"],
+        )
+        .with("parachutes/odd.toml", dgb_with("axial_inertia_slug_ft2 = 2.4", "axial_inertia_slug_ft2 = 50.0")),
         Case::fit(
             "particles without a swarm (conflicting options)",
             fit_with("max_evaluations = 5", "max_evaluations = 5\nparticles = 10"),
@@ -1074,4 +1259,62 @@ fn the_good_files_of_the_catalogue_pass() {
     }
     let o = run_tool(Tool::Fit, tmp.path(), &["validate", "f.toml"]);
     assert_eq!(o.status.code(), Some(0), "{}", describe(&o));
+}
+
+/// A list study's rows may name parachute and table files of their own, as a grid's values
+/// may: each row runs with its files ("not among the files read" failed every row whose file
+/// differed from the case's), from `[[row]]` tables and from a rows file alike.
+#[test]
+fn list_rows_with_files_of_their_own_run() {
+    let tmp = workspace();
+    let rows = [
+        ("parachutes/dgb.toml", "parachutes/tables/dgb-aero.csv"),
+        (
+            "parachutes/hemisphere.toml",
+            "parachutes/tables/hemisphere-aero.csv",
+        ),
+        (
+            "parachutes/dgb.toml",
+            "parachutes/tables/hemisphere-aero-shallow-lobe.csv",
+        ),
+    ];
+    let tables: String = rows
+        .iter()
+        .map(|(p, t)| format!("[[row]]\nparachute = \"{p}\"\n\"parachute.aero.table\" = \"{t}\"\n"))
+        .collect();
+    write(
+        &tmp.path().join("rows.toml"),
+        &file_list("", &tables).replace("point-mass", "rigid-body"),
+    );
+    let csv: String = rows.iter().map(|(p, t)| format!("{p},{t}\n")).collect();
+    write(
+        &tmp.path().join("rows.csv"),
+        &format!("parachute,parachute.aero.table\n{csv}"),
+    );
+    write(
+        &tmp.path().join("csv.toml"),
+        &file_list("rows_file = \"rows.csv\"", "").replace("point-mass", "rigid-body"),
+    );
+    for (file, out) in [("rows.toml", "out-rows"), ("csv.toml", "out-csv")] {
+        let o = sweep(tmp.path(), &["validate", file]);
+        assert_eq!(o.status.code(), Some(0), "{}", describe(&o));
+        assert!(String::from_utf8_lossy(&o.stdout).contains("3 planned run(s)"));
+        let o = sweep(tmp.path(), &[file, "--out", out, "--quiet"]);
+        assert_eq!(o.status.code(), Some(0), "{file}: {}", describe(&o));
+        let runs = read(&tmp.path().join(out).join("runs.parquet"));
+        let status: Vec<Option<&str>> = runs
+            .column("status")
+            .unwrap()
+            .str()
+            .unwrap()
+            .iter()
+            .collect();
+        assert_eq!(status, [Some("ok"); 3], "{file}");
+        let t_end = column_f64(&runs, "t_end_s");
+        // Three different systems: three different descents.
+        assert!(
+            t_end[0] != t_end[1] && t_end[0] != t_end[2],
+            "{file}: {t_end:?}"
+        );
+    }
 }

@@ -164,6 +164,98 @@ fn every_kind_of_failed_run_is_a_row_with_its_reason() {
     assert!(manifest.contains("\"failed\": 8"), "{manifest}");
 }
 
+/// A run whose state leaves the physical range (docs/reliability.md, "What a failed run
+/// is") is a failed row with that reason, not an "ok" row with numbers of no descent (RK4
+/// at 100 s on the hemisphere ended ok, motion steady, max_err_fps 1.9e220).
+#[test]
+fn a_run_that_leaves_the_physical_range_is_a_failed_row() {
+    let study = concat!(
+        r#"
+[study]
+name = "range"
+sampler = "list"
+metrics = ["t_end_s", "max_err_fps"]
+
+"#,
+        rigid_body_case!(),
+        r#"integrator = { method = "rk4", step_s = 1.0 }
+
+[[parameter]]
+path = "integrator.step_s"
+[[parameter]]
+path = "model"
+
+[[row]]
+"integrator.step_s" = 1.0
+model = "rigid-body"
+[[row]]
+"integrator.step_s" = 100.0
+model = "rigid-body"
+[[row]]
+"integrator.step_s" = 5.0
+model = "rigid-body"
+[[row]]
+"integrator.step_s" = 30.0
+model = "point-mass"
+[[row]]
+"integrator.step_s" = 5.0
+model = "point-mass"
+"#
+    );
+    let tmp = tempfile::tempdir().unwrap();
+    copy_parachutes(tmp.path());
+    write(&tmp.path().join("range.toml"), study);
+    let o = sweep(tmp.path(), &["range.toml", "--out", "out", "--quiet"]);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "some runs failed: {}",
+        describe(&o)
+    );
+    let runs = read(&tmp.path().join("out/runs.parquet"));
+    let status: Vec<Option<&str>> = runs
+        .column("status")
+        .unwrap()
+        .str()
+        .unwrap()
+        .iter()
+        .collect();
+    let error: Vec<Option<&str>> = runs
+        .column("error")
+        .unwrap()
+        .str()
+        .unwrap()
+        .iter()
+        .collect();
+    let expected = [
+        None,
+        Some("speed through the air"),
+        Some("speed through the air"),
+        Some("ft below the stop altitude"),
+        None,
+    ];
+    for (i, want) in expected.iter().enumerate() {
+        match want {
+            None => assert_eq!(status[i], Some("ok"), "row {i}: {:?}", error[i]),
+            Some(fragment) => {
+                assert_eq!(status[i], Some("failed"), "row {i}");
+                let e = error[i].unwrap();
+                assert!(
+                    e.contains("left the physical range") && e.contains(fragment),
+                    "row {i}: {e}"
+                );
+            }
+        }
+    }
+    let max_err = runs.column("max_err_fps").unwrap().f64().unwrap();
+    assert!(max_err.get(1).is_none(), "a failed run has no metrics");
+    assert!(
+        max_err.get(0).is_some_and(|e| e < 1e4),
+        "{:?}",
+        max_err.get(0)
+    );
+}
+
 // ------------------------------------------------------------------------------------------
 // Read-only folders and full disks
 // ------------------------------------------------------------------------------------------
