@@ -541,7 +541,7 @@ fn check_merge_rule(dir: &Path, force: bool) -> Result<Vec<PathBuf>> {
 }
 
 /// Locks `dir` for `sweep merge --out`, creating it if missing, under the rule of
-/// [`check_merge_rule`] (checked before anything is created, and again under the lock);
+/// `check_merge_rule` (checked before anything is created, and again under the lock);
 /// with `force`, the earlier results are removed. The folder is marked as a study's.
 pub fn claim_merge_output(dir: &Path, force: bool) -> Result<MergeOutput> {
     if dir.exists() && !dir.is_dir() {
