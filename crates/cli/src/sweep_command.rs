@@ -294,7 +294,7 @@ fn dispatch(command: Command) -> Result<ExitCode> {
                     outcome.dir.join("report.md").display()
                 );
             }
-            if !outcome.kept.is_empty() {
+            if !quiet && !outcome.kept.is_empty() {
                 errln!(
                     "note: kept what the report did not write in {}: {}",
                     outcome.dir.display(),

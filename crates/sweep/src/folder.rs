@@ -300,19 +300,19 @@ fn is_ours(dir: &Path, kind: &Kind) -> bool {
 
 /// The refusal of `--force` (or `sweep merge --force`, `sweep slurm`) on a folder that is
 /// not `kind`'s or holds anything the tools did not write; `None` when it may go ahead.
-fn force_refusal(dir: &Path, kind: &Kind, flag: &str) -> Option<String> {
+fn force_refusal(dir: &Path, kind: &Kind, flag: &str, refusing: &str) -> Option<String> {
     let shown = dir.display();
     let (marker, what) = (MARKER, kind.what);
     match owner(dir, kind) {
         Owner::Marked | Owner::Legacy => {}
         Owner::OtherKind(other) => {
             return Some(format!(
-                "{shown}: {flag}: the folder holds a {other} output, not a {what} one; refusing to delete it"
+                "{shown}: {flag}: the folder holds a {other} output, not a {what} one; {refusing} it"
             ))
         }
         Owner::Unknown => {
             return Some(format!(
-                "{shown}: {flag}: the folder is not a {what} output (no {marker}, and no {} or {} that chutesweep wrote); refusing to delete it",
+                "{shown}: {flag}: the folder is not a {what} output (no {marker}, and no {} or {} that chutesweep wrote); {refusing} it",
                 kind.finished, kind.work
             ))
         }
@@ -320,7 +320,7 @@ fn force_refusal(dir: &Path, kind: &Kind, flag: &str) -> Option<String> {
     let foreign = owned::foreign_entries(dir, kind.names);
     (!foreign.is_empty()).then(|| {
         format!(
-            "{shown}: {flag}: refusing to delete the folder: it holds {} chutesweep did not write: {}; move them out (or choose another folder) and try again",
+            "{shown}: {flag}: {refusing} the folder: it holds {} chutesweep did not write: {}; move them out (or choose another folder) and try again",
             if foreign.len() == 1 { "an entry" } else { "entries" },
             owned::shown(&foreign)
         )
@@ -356,7 +356,7 @@ fn check_rule(dir: &Path, intent: Intent, kind: &Kind) -> Result<bool> {
             owned::shown(&owned::foreign_entries(dir, kind.names))
         ))
         .into()),
-        Intent::Force => match force_refusal(dir, kind, "--force") {
+        Intent::Force => match force_refusal(dir, kind, "--force", "refusing to delete") {
             Some(why) => Err(InputError::new(why).into()),
             None => Ok(true),
         },
@@ -534,7 +534,7 @@ fn check_merge_rule(dir: &Path, force: bool) -> Result<Vec<PathBuf>> {
             owned::shown(&names)
         )));
     }
-    if let Some(why) = force_refusal(dir, &STUDY, "--force") {
+    if let Some(why) = force_refusal(dir, &STUDY, "--force", "refusing to delete") {
         return Err(Error::input(why));
     }
     Ok(results)
@@ -596,7 +596,7 @@ pub fn check_job_folder(dir: &Path) -> std::result::Result<(), InputError> {
     if !dir.is_dir() || holds_nothing(dir).unwrap_or(true) {
         return Ok(());
     }
-    match force_refusal(dir, &STUDY, "sweep slurm") {
+    match force_refusal(dir, &STUDY, "sweep slurm", "refusing") {
         Some(why) => Err(InputError::new(format!(
             "{why} (the job's merge runs `sweep merge --force` into it)"
         ))),
