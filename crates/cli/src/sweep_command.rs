@@ -307,6 +307,13 @@ fn dispatch(command: Command) -> Result<ExitCode> {
                 );
                 outln!("{}", outcome.view.summary());
             }
+            if !quiet && !outcome.kept.is_empty() {
+                errln!(
+                    "note: kept what the report did not write in {}: {}",
+                    outcome.dir.display(),
+                    sweep::owned::shown(&outcome.kept)
+                );
+            }
             Ok(ExitCode::SUCCESS)
         }
         Command::View {

@@ -254,8 +254,8 @@ fn normal_draws(columns: usize, rng: &mut DesignRng) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// The acquisition at each unit point: P(feasible) x the expected improvement of the cost
-/// over `best_cost`.
+/// The acquisition at each unit point: P(feasible) x the expected improvement of a new
+/// evaluation's cost over `best_cost`.
 fn acquisition(
     models: &TargetModels,
     units: &[Vec<f64>],
@@ -264,7 +264,7 @@ fn acquisition(
 ) -> Result<Vec<f64>> {
     let internal =
         |e: surrogate::SurrogateError| Error::Internal(format!("surrogate prediction: {e}"));
-    let predicted = models.predict_warped(units).map_err(internal)?;
+    let predicted = models.predict_warped_observation(units).map_err(internal)?;
     let feasible = models.feasibility(units).map_err(internal)?;
     let mut values = vec![0.0; models.rules.len()];
     Ok(predicted

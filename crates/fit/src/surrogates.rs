@@ -338,6 +338,22 @@ impl TargetModels {
             .collect())
     }
 
+    /// Predictive mean and variance of a new evaluation's warped values (the function's
+    /// variance and the noise's): `[point][column]`.
+    pub fn predict_warped_observation(
+        &self,
+        units: &[Vec<f64>],
+    ) -> Result<Vec<Vec<(f64, f64)>>, SurrogateError> {
+        let per_column = self
+            .targets
+            .par_iter()
+            .map(|m| m.predict_observation(units))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok((0..units.len())
+            .map(|i| per_column.iter().map(|c| c[i]).collect())
+            .collect())
+    }
+
     /// The predicted values (the warped prediction's median, in each column's unit):
     /// `[point][column]`.
     pub fn predict_values(&self, units: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, SurrogateError> {

@@ -49,6 +49,8 @@ pub struct ReportOutcome {
     pub figures: usize,
     /// The interactive page written beside the report (`DIR/view.html`).
     pub view: view::ViewOutcome,
+    /// Entries of `DIR/report` the report did not write and kept (relative to it).
+    pub kept: Vec<String>,
 }
 
 fn render_all(entries: &[Entry], staging: &Staging) -> Result<()> {
@@ -144,7 +146,7 @@ pub fn report(dir: &Path, with: &[PathBuf]) -> Result<ReportOutcome> {
             entries.len()
         }
     };
-    let out = staging.finish()?;
+    let (out, kept) = staging.finish()?;
     // The interactive page beside the report, from the same reduction.
     let page = view::write_view(
         &folders[0],
@@ -157,6 +159,7 @@ pub fn report(dir: &Path, with: &[PathBuf]) -> Result<ReportOutcome> {
         kind,
         figures,
         view: page,
+        kept,
     })
 }
 

@@ -299,6 +299,21 @@ impl Kriging {
         Ok(mean.iter().zip(var.iter()).map(|(&m, &v)| (m, v)).collect())
     }
 
+    /// The predictive mean and variance of a new observation at each point: the function's
+    /// variance plus the noise's (the noise ratio times the process variance), what a new
+    /// evaluation there may read.
+    pub fn predict_observation(&self, x: &[Vec<f64>]) -> Result<Vec<(f64, f64)>, SurrogateError> {
+        let noise = match &self.fit {
+            Fitted::Process(gp, ratio) => ratio * gp.variance(),
+            Fitted::Constant(_) => 0.0,
+        };
+        Ok(self
+            .predict(x)?
+            .into_iter()
+            .map(|(m, v)| (m, v + noise))
+            .collect())
+    }
+
     /// The predictive means only (cheaper: no variance).
     pub fn predict_mean(&self, x: &[Vec<f64>]) -> Result<Vec<f64>, SurrogateError> {
         if x.is_empty() {

@@ -442,9 +442,11 @@ fn check_section(file: &Path, s: &FitSection, problems: &mut Problems) {
             "a swarm size, only for solver = \"particle-swarm\"",
         ),
         Some(0) => problems.at("fit.particles", "expected a positive swarm size"),
+        // argmin's swarm holds every particle's position, velocity and best point: 10^9
+        // particles asked for 24 GB and aborted instead of saying so.
         Some(n) if n > MAX_PARTICLES => problems.at(
             "fit.particles",
-            format!("{n} particles: at most {MAX_PARTICLES} (each particle is an evaluation of every scenario at every step; a larger swarm needs more memory and time than any budget gives it)"),
+            format!("{n} is more than {MAX_PARTICLES}: the swarm keeps every particle's position, velocity and best point in memory and evaluates them all at each iteration (usual swarms hold 10 to 100)"),
         ),
         _ => {}
     }
