@@ -14,6 +14,7 @@
 //! | [`grid_indices`]             | full factorial (`itertools.product`)               |
 //! | [`sobol`]                    | `scipy.stats.qmc.Sobol(scramble=True)`             |
 //! | [`saltelli`]                 | `sobol.sample(..., calc_second_order=False)`       |
+//! | [`saltelli_of`] (second order) | `sobol.sample(..., calc_second_order=True)`      |
 //! | [`morris`]                   | `morris.sample` (no optimal trajectories)          |
 //!
 //! Determinism: no threads and no platform maths, so the same arguments give bit-identical
@@ -43,11 +44,11 @@ pub use error::DesignError;
 pub use grid::{grid_indices, grid_len, grid_point};
 pub use monte_carlo::{lhs, lhs_flat, random, random_point};
 pub use morris::{morris, morris_delta, morris_len, morris_trajectory};
-pub use saltelli::{saltelli, saltelli_len};
+pub use saltelli::{saltelli, saltelli_len, saltelli_len_of, saltelli_of, SaltelliOrder};
 pub use sobol::{sobol, sobol_unscrambled, SobolSequence, SOBOL_MAX_DIMENSION};
 
 pub use morris::MorrisTrajectory;
-pub use saltelli::{saltelli_row, saltelli_sequence};
+pub use saltelli::{saltelli_row, saltelli_row_of, saltelli_sequence};
 
 pub(crate) use morris::check_levels;
 

@@ -1,19 +1,53 @@
-//! Saltelli pick-and-freeze design for first- and total-order Sobol' indices.
+//! Saltelli pick-and-freeze designs for first-, total- and second-order Sobol' indices.
 //!
-//! This is SALib's `sobol.sample(problem, N, calc_second_order=False)` (formerly
-//! `saltelli.sample`): Saltelli (2002), "Making best use of model evaluations to compute
-//! sensitivity indices", Comput. Phys. Commun. 145, with the estimators of Saltelli et al.
-//! (2010), Comput. Phys. Commun. 181, applied in [`crate::sensitivity::sobol_indices`].
+//! These are SALib's `sobol.sample(problem, N, calc_second_order=False)` (formerly
+//! `saltelli.sample`), N (d + 2) rows, and `calc_second_order=True`, N (2d + 2) rows:
+//! Saltelli (2002), "Making best use of model evaluations to compute sensitivity indices",
+//! Comput. Phys. Commun. 145, with the estimators of Saltelli et al. (2010), Comput. Phys.
+//! Commun. 181, applied in [`crate::sensitivity::sobol_indices`] and
+//! [`crate::sensitivity::sobol_indices_second_order`].
 
 use super::sobol::{SobolSequence, SOBOL_MAX_DIMENSION};
 use super::{check_shape, reserve_rows, DesignError};
+
+/// Which indices a Saltelli design serves, and so which blocks each base sample holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SaltelliOrder {
+    /// First and total order: `A, AB^(1..d), B`, d + 2 rows per base sample (SALib's
+    /// `calc_second_order=False`).
+    #[default]
+    First,
+    /// First, total and second order: `A, AB^(1..d), BA^(1..d), B`, 2d + 2 rows per base
+    /// sample (SALib's `calc_second_order=True`).
+    Second,
+}
+
+impl SaltelliOrder {
+    /// Rows per base sample for `d` parameters (`None` on overflow).
+    pub fn rows_per_sample(self, d: usize) -> Option<usize> {
+        match self {
+            SaltelliOrder::First => d.checked_add(2),
+            SaltelliOrder::Second => d.checked_mul(2).and_then(|t| t.checked_add(2)),
+        }
+    }
+}
 
 /// Number of rows of a [`saltelli`] design: `n * (d + 2)`, overflow checked.
 ///
 /// # Errors
 /// [`DesignError::TooLarge`] on overflow.
 pub fn saltelli_len(n: usize, d: usize) -> Result<usize, DesignError> {
-    d.checked_add(2)
+    saltelli_len_of(n, d, SaltelliOrder::First)
+}
+
+/// Number of rows of a Saltelli design of `order`: `n * (d + 2)` or `n * (2d + 2)`, overflow
+/// checked.
+///
+/// # Errors
+/// [`DesignError::TooLarge`] on overflow.
+pub fn saltelli_len_of(n: usize, d: usize, order: SaltelliOrder) -> Result<usize, DesignError> {
+    order
+        .rows_per_sample(d)
         .and_then(|per_sample| n.checked_mul(per_sample))
         .ok_or_else(|| DesignError::TooLarge {
             what: format!(
@@ -38,8 +72,28 @@ pub fn saltelli_len(n: usize, d: usize) -> Result<usize, DesignError> {
 /// for N = 2^k; SALib warns, this crate refuses), [`DesignError::ZeroDimensions`],
 /// [`DesignError::TooManyDimensions`] if `2d > SOBOL_MAX_DIMENSION`, [`DesignError::TooLarge`].
 pub fn saltelli(n: usize, d: usize, seed: u64) -> Result<Vec<Vec<f64>>, DesignError> {
+    saltelli_of(n, d, seed, SaltelliOrder::First)
+}
+
+/// Saltelli design of `order`: [`saltelli`] for [`SaltelliOrder::First`]; for
+/// [`SaltelliOrder::Second`], `n * (2d + 2)` rows, per base sample j, in SALib's
+/// `calc_second_order=True` order,
+///
+/// `A_j, AB_j^(1), ..., AB_j^(d), BA_j^(1), ..., BA_j^(d), B_j`,
+///
+/// where `BA^(i)` is B with column i taken from A. The A and B points are the same as those of
+/// the first-order design with the same `n` and `seed`.
+///
+/// # Errors
+/// As [`saltelli`].
+pub fn saltelli_of(
+    n: usize,
+    d: usize,
+    seed: u64,
+    order: SaltelliOrder,
+) -> Result<Vec<Vec<f64>>, DesignError> {
     let mut sequence = saltelli_sequence(n, d, seed)?;
-    let total_rows = saltelli_len(n, d)?;
+    let total_rows = saltelli_len_of(n, d, order)?;
     let base = sequence.take_points(n)?;
 
     let mut rows = reserve_rows(total_rows)?;
@@ -47,13 +101,23 @@ pub fn saltelli(n: usize, d: usize, seed: u64) -> Result<Vec<Vec<f64>>, DesignEr
         let (a, b) = point.split_at(d);
         rows.push(a.to_vec());
         for column in 0..d {
-            let mut ab = a.to_vec();
-            ab[column] = b[column];
-            rows.push(ab);
+            rows.push(pick(a, b, column));
+        }
+        if order == SaltelliOrder::Second {
+            for column in 0..d {
+                rows.push(pick(b, a, column));
+            }
         }
         rows.push(b.to_vec());
     }
     Ok(rows)
+}
+
+/// `base` with column `column` taken from `other` (AB^(i) = pick(A, B, i), BA^(i) = pick(B, A, i)).
+fn pick(base: &[f64], other: &[f64], column: usize) -> Vec<f64> {
+    let mut row = base.to_vec();
+    row[column] = other[column];
+    row
 }
 
 /// Row `k` of a Saltelli design computed alone: block row `k mod (d + 2)` (A, AB^(1..d) or
@@ -61,18 +125,23 @@ pub fn saltelli(n: usize, d: usize, seed: u64) -> Result<Vec<Vec<f64>>, DesignEr
 /// from the scrambled sequence (`SobolSequence::point`). `sequence` is the 2d-dimensional
 /// sequence of [`saltelli_sequence`].
 pub fn saltelli_row(sequence: &SobolSequence, k: u64) -> Vec<f64> {
+    saltelli_row_of(sequence, k, SaltelliOrder::First)
+}
+
+/// Row `k` of a Saltelli design of `order` computed alone (as [`saltelli_row`], with the block
+/// rows of [`saltelli_of`]).
+pub fn saltelli_row_of(sequence: &SobolSequence, k: u64, order: SaltelliOrder) -> Vec<f64> {
     let d = sequence.dimension() / 2;
-    let per_sample = d as u64 + 2;
+    let per_sample = order
+        .rows_per_sample(d)
+        .expect("checked by saltelli_sequence") as u64;
     let point = sequence.point(k / per_sample);
     let (a, b) = point.split_at(d);
     match (k % per_sample) as usize {
         0 => a.to_vec(),
-        row if row == d + 1 => b.to_vec(),
-        row => {
-            let mut ab = a.to_vec();
-            ab[row - 1] = b[row - 1];
-            ab
-        }
+        row if row + 1 == per_sample as usize => b.to_vec(),
+        row if row <= d => pick(a, b, row - 1),
+        row => pick(b, a, row - 1 - d),
     }
 }
 
@@ -133,14 +202,50 @@ mod tests {
         }
     }
 
-    /// Rows computed alone equal the whole design's.
+    /// Layout of SALib's `sobol.sample(..., calc_second_order=True)`: per base sample j the
+    /// blocks A_j, AB_j^(1..d), BA_j^(1..d), B_j, where BA^(i) equals B except column i, which
+    /// equals A's; the A and B points are those of the first-order design.
+    #[test]
+    fn second_order_layout_matches_salib() {
+        let (n, d, seed) = (16, 4, 31);
+        let rows = saltelli_of(n, d, seed, SaltelliOrder::Second).unwrap();
+        assert_eq!(rows.len(), n * (2 * d + 2));
+        assert_eq!(
+            saltelli_len_of(n, d, SaltelliOrder::Second).unwrap(),
+            rows.len()
+        );
+        let first = saltelli(n, d, seed).unwrap();
+        for (j, block) in rows.chunks(2 * d + 2).enumerate() {
+            let (a, b) = (&first[j * (d + 2)], &first[j * (d + 2) + d + 1]);
+            assert_eq!(&block[0], a, "A_{j}");
+            assert_eq!(&block[2 * d + 1], b, "B_{j}");
+            for i in 0..d {
+                assert_eq!(block[1 + i], first[j * (d + 2) + 1 + i], "AB^({i})_{j}");
+                for k in 0..d {
+                    let expected = if k == i { a[k] } else { b[k] };
+                    assert_eq!(
+                        block[1 + d + i][k].to_bits(),
+                        expected.to_bits(),
+                        "BA^({i})_{j}[{k}]"
+                    );
+                }
+            }
+        }
+    }
+
+    /// Rows computed alone equal the whole design's, in both layouts.
     #[test]
     fn rows_by_index_equal_the_design() {
         let (n, d) = (32, 4);
-        let rows = saltelli(n, d, 77).unwrap();
         let sequence = saltelli_sequence(n, d, 77).unwrap();
+        let rows = saltelli(n, d, 77).unwrap();
         for (k, row) in rows.iter().enumerate() {
             assert_eq!(&saltelli_row(&sequence, k as u64), row, "row {k}");
+        }
+        let rows = saltelli_of(n, d, 77, SaltelliOrder::Second).unwrap();
+        for (k, row) in rows.iter().enumerate() {
+            let alone = saltelli_row_of(&sequence, k as u64, SaltelliOrder::Second);
+            assert_eq!(&alone, row, "row {k}");
         }
     }
 

@@ -7,8 +7,19 @@
 //! where that error is large. Models follow the shape config -> fit(data) -> fitted model, so a
 //! model that was never fitted cannot be asked anything. Pure arithmetic: no files, no threads
 //! of its own.
+//!
+//! Polynomial chaos ([`pce`]) is built from shared pieces: orthonormal polynomial families
+//! ([`polynomials`]), candidate bases ([`multi_index`]), least squares with its closed-form
+//! leave-one-out error ([`regression`]) and least-angle regression ([`lars`]).
 #![warn(missing_docs)]
 
+pub mod lars;
+pub mod multi_index;
+pub mod pce;
+pub mod polynomials;
+pub mod regression;
 pub mod validation;
 
+pub use pce::{ChaosExpansion, ChaosIndices, ChaosSettings};
+pub use polynomials::Family;
 pub use validation::PredictionError;

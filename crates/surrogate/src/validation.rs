@@ -19,7 +19,11 @@ impl PredictionError {
     /// Compares `predicted` with `actual` point by point. Panics if the lengths differ (a
     /// caller's bug, not a user's input).
     pub fn between(predicted: &[f64], actual: &[f64]) -> Self {
-        assert_eq!(predicted.len(), actual.len(), "one prediction per real value");
+        assert_eq!(
+            predicted.len(),
+            actual.len(),
+            "one prediction per real value"
+        );
         let n = actual.len();
         if n == 0 {
             return Self {

@@ -556,7 +556,7 @@ pub fn remove_temporaries(dir: &Path) -> Result<()> {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return Ok(());
     };
-    let ours = ["runs", "trajectories", "sensitivity", "manifest"];
+    let ours = ["runs", "trajectories", "sensitivity", "pce", "manifest"];
     for entry in entries.flatten() {
         let name = entry.file_name().to_string_lossy().into_owned();
         let stem = name.strip_prefix('.').unwrap_or(&name);

@@ -146,13 +146,13 @@ impl Manifest {
         if study.section.trajectories {
             outputs.push(TRAJECTORIES.output_name(layout));
         }
-        if shard.count == 1
-            && matches!(
-                study.sampler,
-                crate::study::SamplerKind::Sobol | crate::study::SamplerKind::Morris
-            )
-        {
-            outputs.push("sensitivity.parquet".into());
+        if shard.count == 1 {
+            if let Some(kind) = study.index_kind() {
+                outputs.push("sensitivity.parquet".into());
+                if kind == crate::study::IndexKind::Pce {
+                    outputs.push(crate::pce_indices::FILE.into());
+                }
+            }
         }
         outputs.push("manifest.json".into());
         let executed = counts.planned - counts.resumed;

@@ -342,6 +342,22 @@ pub fn read_parquet(path: &Path) -> Result<DataFrame> {
         .map_err(|e| Error::polars("read", path, e))
 }
 
+/// The key-value metadata of a Parquet file (its footer only: no column is read).
+pub fn read_key_value_metadata(path: &Path) -> Result<std::collections::BTreeMap<String, String>> {
+    let file = File::open(path).on(path, "open")?;
+    let mut reader = ParquetReader::new(file);
+    let metadata = reader
+        .get_metadata()
+        .map_err(|e| Error::polars("read", path, e))?;
+    Ok(metadata
+        .key_value_metadata
+        .clone()
+        .unwrap_or_default()
+        .into_iter()
+        .map(|kv| (kv.key, kv.value.unwrap_or_default()))
+        .collect())
+}
+
 /// Some columns of a Parquet file (so checking a big table does not load all of it).
 pub fn read_columns(path: &Path, columns: &[&str]) -> Result<DataFrame> {
     let file = File::open(path).on(path, "open")?;

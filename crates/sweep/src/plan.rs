@@ -4,7 +4,7 @@
 //! thread count, the order of the runs or the shard split.
 
 use crate::study::{InputError, ParamValue, Parameter, SamplerKind, Study};
-use design::{MorrisTrajectory, SobolSequence};
+use design::{MorrisTrajectory, SaltelliOrder, SobolSequence};
 
 pub use design::rng::splitmix64;
 
@@ -52,11 +52,23 @@ pub use crate::study::limits::{lhs_too_large, LHS_MAX_RUNS};
 enum Design {
     Single,
     List(Vec<Vec<ParamValue>>),
-    Grid { counts: Vec<usize> },
-    Random { seed: u64 },
-    Lhs { unit: Vec<f64> },
-    Saltelli { sequence: SobolSequence },
-    Morris { seed: u64, levels: usize },
+    Grid {
+        counts: Vec<usize>,
+    },
+    Random {
+        seed: u64,
+    },
+    Lhs {
+        unit: Vec<f64>,
+    },
+    Saltelli {
+        sequence: SobolSequence,
+        order: SaltelliOrder,
+    },
+    Morris {
+        seed: u64,
+        levels: usize,
+    },
 }
 
 /// The runs of a study, by run_id: [`Plan::row`] computes run k's parameter values on demand.
@@ -111,6 +123,11 @@ impl Plan {
             }
             SamplerKind::Sobol => Design::Saltelli {
                 sequence: design::saltelli_sequence(n, d, seed).map_err(e)?,
+                order: if study.section.second_order {
+                    SaltelliOrder::Second
+                } else {
+                    SaltelliOrder::First
+                },
             },
             SamplerKind::Morris => {
                 MorrisTrajectory::new(d, study.levels).map_err(e)?;
@@ -157,7 +174,9 @@ impl Plan {
                 let start = usize::try_from(run_id).ok()?.checked_mul(d)?;
                 unit.get(start..start + d).map(<[f64]>::to_vec)
             }
-            Design::Saltelli { sequence } => Some(design::saltelli_row(sequence, run_id)),
+            Design::Saltelli { sequence, order } => {
+                Some(design::saltelli_row_of(sequence, run_id, *order))
+            }
             Design::Morris { seed, levels } => {
                 let per_trajectory = d as u64 + 1;
                 let mut trajectory = MorrisTrajectory::new(d, *levels).ok()?;

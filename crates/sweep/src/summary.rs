@@ -20,9 +20,10 @@
 
 use crate::dataset::{Table, RUNS};
 use crate::error::{Error, IoContext, Result};
+use crate::indices::columns;
 use crate::output::{read_parquet, write_json_atomic, TOOL_VERSION};
 use crate::plan::Shard;
-use crate::study::{SamplerKind, Study};
+use crate::study::{IndexKind, SamplerKind, Study};
 use polars::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -54,6 +55,8 @@ pub struct StudyShape {
     pub metrics: Vec<String>,
     /// Which share of the runs the folder holds.
     pub shard: Shard,
+    /// What `sensitivity.parquet` holds (None: the study has no indices).
+    pub indices: Option<IndexKind>,
 }
 
 impl StudyShape {
@@ -69,6 +72,7 @@ impl StudyShape {
                 .collect(),
             metrics: study.metrics.iter().map(|m| m.name().to_string()).collect(),
             shard,
+            indices: study.index_kind(),
         }
     }
 }
@@ -137,17 +141,49 @@ pub struct IndexRow {
     pub metric: String,
     /// The parameter.
     pub parameter: String,
-    /// The values, in the order of [`IndexTable::columns`] (None: not computed).
+    /// The second parameter of a pair row (tables with second-order indices only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub parameter_2: Option<String>,
+    /// The values, in the order of [`IndexTable::columns`] (None: not computed, or not
+    /// applicable to the row: S2 of a parameter, S1 of a pair).
     pub values: Vec<Option<f64>>,
 }
+
+/// One of the largest second-order indices of a metric.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Interaction {
+    /// The metric.
+    pub metric: String,
+    /// The pair.
+    pub parameters: [String; 2],
+    /// S2.
+    pub s2: f64,
+    /// Its interval half-width.
+    pub s2_conf: Option<f64>,
+}
+
+/// Interactions listed per metric in the summary: the largest S2.
+pub const INTERACTIONS_PER_METRIC: usize = 3;
 
 /// `sensitivity.parquet` as a table.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct IndexTable {
-    /// `S1, S1_conf, ST, ST_conf` (Sobol) or `mu, mu_star, sigma, mu_star_conf` (Morris).
+    /// The value columns: `S1, S1_conf, ST, ST_conf` (Sobol), with `S2, S2_conf` for
+    /// second-order tables and `loo_error` for a surrogate's; or `mu, mu_star, sigma,
+    /// mu_star_conf` (Morris).
     pub columns: Vec<String>,
-    /// Every metric and parameter.
+    /// Every metric and parameter (and pair).
     pub rows: Vec<IndexRow>,
+    /// How the indices were computed, when the table says (`pce`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub method: Option<String>,
+    /// Tables with pairs: the [`INTERACTIONS_PER_METRIC`] largest S2 of each metric.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub interactions: Vec<Interaction>,
+    /// What the indices need to be read with (a poor surrogate fit, dropped or undefined
+    /// runs), from the table's metadata (tables with pairs).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
 }
 
 /// A shard, as the summary names it.
@@ -534,11 +570,10 @@ fn summarise_in_slices(shape: &StudyShape, dir: &Path, slice_rows: usize) -> Res
         Vec::new()
     };
     let sensitivity_path = dir.join("sensitivity.parquet");
-    let sensitivity = if whole
-        && matches!(shape.sampler, SamplerKind::Sobol | SamplerKind::Morris)
-        && sensitivity_path.is_file()
-    {
-        Some(index_table(&read_parquet(&sensitivity_path)?)?)
+    let sensitivity = if whole && shape.indices.is_some() && sensitivity_path.is_file() {
+        let mut table = index_table(&read_parquet(&sensitivity_path)?)?;
+        table.warnings = stored_warnings(&sensitivity_path)?;
+        Some(table)
     } else {
         None
     };
@@ -577,26 +612,94 @@ fn summarise_in_slices(shape: &StudyShape, dir: &Path, slice_rows: usize) -> Res
 }
 
 fn index_table(df: &DataFrame) -> Result<IndexTable> {
-    let columns: Vec<String> = df
+    let text_columns = [
+        columns::METRIC,
+        columns::PARAMETER,
+        columns::PARAMETER_2,
+        columns::METHOD,
+    ];
+    let value_columns: Vec<String> = df
         .get_column_names()
         .into_iter()
         .map(|c| c.to_string())
-        .filter(|c| c != "metric" && c != "parameter")
+        .filter(|c| !text_columns.contains(&c.as_str()))
         .collect();
-    let metric = texts(df, "metric")?;
-    let parameter = texts(df, "parameter")?;
-    let values: Vec<Vec<Option<f64>>> = columns
+    let metric = texts(df, columns::METRIC)?;
+    let parameter = texts(df, columns::PARAMETER)?;
+    let optional_texts = |name: &str| -> Result<Option<Vec<Option<String>>>> {
+        if df.column(name).is_ok() {
+            texts(df, name).map(Some)
+        } else {
+            Ok(None)
+        }
+    };
+    let parameter_2 = optional_texts(columns::PARAMETER_2)?;
+    let method = optional_texts(columns::METHOD)?.and_then(|m| m.into_iter().flatten().next());
+    let values: Vec<Vec<Option<f64>>> = value_columns
         .iter()
         .map(|c| numbers(df, c))
         .collect::<Result<_>>()?;
-    let rows = (0..df.height())
+    let rows: Vec<IndexRow> = (0..df.height())
         .map(|i| IndexRow {
             metric: metric[i].clone().unwrap_or_default(),
             parameter: parameter[i].clone().unwrap_or_default(),
+            parameter_2: parameter_2.as_ref().and_then(|p| p[i].clone()),
             values: values.iter().map(|v| v[i]).collect(),
         })
         .collect();
-    Ok(IndexTable { columns, rows })
+    let interactions = largest_interactions(&value_columns, &rows);
+    Ok(IndexTable {
+        columns: value_columns,
+        rows,
+        method,
+        interactions,
+        warnings: Vec::new(),
+    })
+}
+
+/// The [`INTERACTIONS_PER_METRIC`] largest S2 of each metric, largest first (metrics in
+/// table order; an S2 that was not computed is left out).
+fn largest_interactions(value_columns: &[String], rows: &[IndexRow]) -> Vec<Interaction> {
+    let at = |name: &str| value_columns.iter().position(|c| c == name);
+    let (Some(s2), conf) = (at(columns::S2), at(columns::S2_CONF)) else {
+        return Vec::new();
+    };
+    let mut metrics: Vec<&str> = Vec::new();
+    for r in rows {
+        if !metrics.contains(&r.metric.as_str()) {
+            metrics.push(&r.metric);
+        }
+    }
+    let mut out = Vec::new();
+    for metric in metrics {
+        let mut pairs: Vec<Interaction> = rows
+            .iter()
+            .filter(|r| r.metric == metric)
+            .filter_map(|r| {
+                let second = r.parameter_2.clone()?;
+                let value = r.values[s2]?;
+                Some(Interaction {
+                    metric: metric.to_string(),
+                    parameters: [r.parameter.clone(), second],
+                    s2: value,
+                    s2_conf: conf.and_then(|c| r.values[c]),
+                })
+            })
+            .collect();
+        // Stable: equal values keep the table's pair order.
+        pairs.sort_by(|a, b| b.s2.total_cmp(&a.s2));
+        out.extend(pairs.into_iter().take(INTERACTIONS_PER_METRIC));
+    }
+    out
+}
+
+/// The warnings a sensitivity table keeps in its metadata (tables with pairs; none before).
+fn stored_warnings(path: &Path) -> Result<Vec<String>> {
+    let metadata = crate::output::read_key_value_metadata(path)?;
+    match metadata.get(columns::WARNINGS_KEY) {
+        Some(text) => serde_json::from_str(text).map_err(|e| Error::table(path, e)),
+        None => Ok(Vec::new()),
+    }
 }
 
 /// Summarises `dir` and writes `dir/summary.json` (atomically).
@@ -750,34 +853,92 @@ impl Summary {
 }
 
 fn index_lines(table: &IndexTable) -> Vec<String> {
-    let wm = table
+    // Pair rows are summarised as the largest interactions; their S2 columns, and the
+    // per-metric leave-one-out error, are left out of the parameters' table.
+    let per_pair = [columns::S2, columns::S2_CONF, columns::LOO_ERROR];
+    let shown: Vec<usize> = (0..table.columns.len())
+        .filter(|&c| !per_pair.contains(&table.columns[c].as_str()))
+        .collect();
+    let parameter_rows: Vec<&IndexRow> = table
         .rows
+        .iter()
+        .filter(|r| r.parameter_2.is_none())
+        .collect();
+    let wm = parameter_rows
         .iter()
         .map(|r| r.metric.len())
         .max()
         .unwrap_or(6)
         .max(6);
-    let wp = table
-        .rows
+    let wp = parameter_rows
         .iter()
         .map(|r| r.parameter.len())
         .max()
         .unwrap_or(9)
         .max(9);
     let mut header = format!("  {:wm$}  {:wp$}", "metric", "parameter");
-    for c in &table.columns {
-        header += &format!("  {c:>12}");
+    for &c in &shown {
+        header += &format!("  {:>12}", table.columns[c]);
     }
-    let mut out = vec![
-        "sensitivity indices (sensitivity.parquet):".to_string(),
-        header,
-    ];
-    for r in &table.rows {
+    let title = match table.method.as_deref() {
+        Some("pce") => "sensitivity indices (sensitivity.parquet), from a polynomial chaos expansion of each metric:",
+        _ => "sensitivity indices (sensitivity.parquet):",
+    };
+    let mut out = vec![title.to_string(), header];
+    for r in &parameter_rows {
         let mut row = format!("  {:wm$}  {:wp$}", r.metric, r.parameter);
-        for v in &r.values {
-            row += &format!("  {:>12}", v.map_or("-".into(), |x| format!("{x:.5}")));
+        for &c in &shown {
+            row += &format!(
+                "  {:>12}",
+                r.values[c].map_or("-".into(), |x| format!("{x:.5}"))
+            );
         }
         out.push(row);
+    }
+    if let Some(loo) = table.columns.iter().position(|c| c == columns::LOO_ERROR) {
+        out.push(
+            "leave-one-out error of each metric's expansion (1 - Q^2: the share of its variance missed on runs left out):"
+                .to_string(),
+        );
+        let mut seen: Vec<&str> = Vec::new();
+        for r in &parameter_rows {
+            if seen.contains(&r.metric.as_str()) {
+                continue;
+            }
+            seen.push(&r.metric);
+            let flagged = table
+                .warnings
+                .iter()
+                .any(|w| w.starts_with(&format!("{}: ", r.metric)));
+            out.push(format!(
+                "  {:wm$}  {:>12}{}",
+                r.metric,
+                r.values[loo].map_or("-".into(), |x| format!("{x:.5}")),
+                if flagged {
+                    "  (see the warning below)"
+                } else {
+                    ""
+                }
+            ));
+        }
+    }
+    if !table.interactions.is_empty() {
+        out.push(format!(
+            "largest interactions (S2, the {INTERACTIONS_PER_METRIC} largest of each metric; every pair is in sensitivity.parquet):"
+        ));
+        for i in &table.interactions {
+            out.push(format!(
+                "  {:wm$}  {} x {}  {:.5}{}",
+                i.metric,
+                i.parameters[0],
+                i.parameters[1],
+                i.s2,
+                i.s2_conf.map_or(String::new(), |c| format!(" +- {c:.5}"))
+            ));
+        }
+    }
+    for w in &table.warnings {
+        out.push(format!("warning: {w}"));
     }
     out
 }
@@ -831,6 +992,7 @@ mod tests {
             parameters: vec![("a.x_ft".into(), false), ("b.table".into(), true)],
             metrics: vec!["m_s".into(), CONING_METRIC.into()],
             shard: Shard::WHOLE,
+            indices: None,
         }
     }
 

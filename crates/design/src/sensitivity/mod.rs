@@ -1,5 +1,5 @@
-//! Sobol' and Morris sensitivity estimators, computed as SALib's `sobol.analyze` (first and total
-//! order) and `morris.analyze` do, with bootstrap confidence intervals.
+//! Sobol' and Morris sensitivity estimators, computed as SALib's `sobol.analyze` (first, total
+//! and second order) and `morris.analyze` do, with bootstrap confidence intervals.
 //!
 //! Inputs are the model outputs in the row order of [`crate::saltelli`] and
 //! [`crate::morris`]. Failed runs should be passed as NaN: they are reported with
@@ -17,7 +17,7 @@
 pub mod streaming;
 
 use crate::rng::DesignRng;
-use crate::{check_levels, morris_delta, normal_quantile, DesignError};
+use crate::{check_levels, morris_delta, normal_quantile, DesignError, SaltelliOrder};
 
 /// SALib's default confidence level for the bootstrap intervals.
 pub const DEFAULT_CONF_LEVEL: f64 = 0.95;
@@ -81,18 +81,90 @@ pub fn sobol_indices(
     num_resamples: usize,
     seed: u64,
 ) -> Result<Vec<SobolIndex>, DesignError> {
+    sobol_analysis(y, d, SaltelliOrder::First, conf_level, num_resamples, seed)
+        .map(|indices| indices.first)
+}
+
+/// The second-order Sobol' index of one pair of parameters, with SALib's field names.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SobolPair {
+    /// The first parameter of the pair (0-based, `i < j`).
+    pub i: usize,
+    /// The second parameter.
+    pub j: usize,
+    /// Second-order index S2_ij (Saltelli 2002).
+    pub s2: f64,
+    /// Half-width of the bootstrap confidence interval of `s2`.
+    pub s2_conf: f64,
+}
+
+/// First-, total- and second-order indices of one output: SALib's `S1`, `ST` and the upper
+/// triangle of `S2`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SobolSecondOrder {
+    /// S1 and ST of every parameter.
+    pub first: Vec<SobolIndex>,
+    /// S2 of every pair i < j, in the order (0, 1), (0, 2), ..., (1, 2), ...
+    pub pairs: Vec<SobolPair>,
+}
+
+/// The pairs i < j of `d` parameters in row order: (0, 1), (0, 2), ..., (d - 2, d - 1).
+pub fn parameter_pairs(d: usize) -> impl Iterator<Item = (usize, usize)> {
+    (0..d).flat_map(move |i| (i + 1..d).map(move |j| (i, j)))
+}
+
+/// First-, total- and second-order Sobol' indices from outputs of a second-order Saltelli
+/// design ([`crate::saltelli_of`] with [`SaltelliOrder::Second`]), as SALib's
+/// `sobol.analyze(problem, Y, calc_second_order=True)`.
+///
+/// `y` holds `N * (2d + 2)` outputs: per base sample, `f(A), f(AB^(1..d)), f(BA^(1..d)),
+/// f(B)`. S1 and ST are those of [`sobol_indices`] (from A, AB and B; the standardisation
+/// uses every output, BA's too, as SALib's does), and
+///
+/// * S2_ij = mean(f_BAi f_ABj - f_A f_B) / Var - S1_i - S1_j   (Saltelli 2002, eq. 12;
+///   SALib's `second_order`),
+///
+/// with the same bootstrap resamples for every index.
+///
+/// # Errors
+/// As [`sobol_indices`], with N (2d + 2) outputs.
+pub fn sobol_indices_second_order(
+    y: &[f64],
+    d: usize,
+    conf_level: f64,
+    num_resamples: usize,
+    seed: u64,
+) -> Result<SobolSecondOrder, DesignError> {
+    sobol_analysis(y, d, SaltelliOrder::Second, conf_level, num_resamples, seed)
+}
+
+/// The estimators of [`sobol_indices`] and [`sobol_indices_second_order`].
+fn sobol_analysis(
+    y: &[f64],
+    d: usize,
+    order: SaltelliOrder,
+    conf_level: f64,
+    num_resamples: usize,
+    seed: u64,
+) -> Result<SobolSecondOrder, DesignError> {
     if d == 0 {
         return Err(DesignError::ZeroDimensions);
     }
-    let rows_per_sample = d.checked_add(2).ok_or(DesignError::TooLarge {
-        what: format!("d + 2 overflows for d = {d}"),
+    let second = order == SaltelliOrder::Second;
+    let rows_per_sample = order.rows_per_sample(d).ok_or(DesignError::TooLarge {
+        what: format!("the rows per base sample overflow for d = {d}"),
     })?;
     if !y.len().is_multiple_of(rows_per_sample) || y.len() / rows_per_sample < 2 {
+        let (formula, hint) = if second {
+            ("N * (2d + 2)", "with second-order rows")
+        } else {
+            ("N * (d + 2)", "without second-order rows")
+        };
         return Err(DesignError::ShapeMismatch {
             what: format!(
-                "a Saltelli design for d = {d} parameters has N * (d + 2) = N * {rows_per_sample} \
+                "a Saltelli design for d = {d} parameters has {formula} = N * {rows_per_sample} \
                  outputs with N >= 2, got {} outputs (was the design built with the same d, and \
-                 without second-order rows?)",
+                 {hint}?)",
                 y.len()
             ),
         });
@@ -100,58 +172,154 @@ pub fn sobol_indices(
     check_finite(y)?;
     let z = confidence_multiplier(conf_level, num_resamples)?;
     let base_samples = y.len() / rows_per_sample;
+    let pairs: Vec<(usize, usize)> = if second {
+        parameter_pairs(d).collect()
+    } else {
+        Vec::new()
+    };
 
     let Some(standardised) = standardise(y) else {
         // Constant output: every index is 0, as SALib returns (with its CONST_RESULT_MSG).
-        return Ok(vec![
-            SobolIndex {
-                s1: 0.0,
-                s1_conf: 0.0,
-                st: 0.0,
-                st_conf: 0.0,
-            };
-            d
-        ]);
+        let zero = SobolIndex {
+            s1: 0.0,
+            s1_conf: 0.0,
+            st: 0.0,
+            st_conf: 0.0,
+        };
+        return Ok(SobolSecondOrder {
+            first: vec![zero; d],
+            pairs: pairs
+                .iter()
+                .map(|&(i, j)| SobolPair {
+                    i,
+                    j,
+                    s2: 0.0,
+                    s2_conf: 0.0,
+                })
+                .collect(),
+        });
     };
     let output =
         |sample: usize, block_row: usize| standardised[sample * rows_per_sample + block_row];
-    let f_a: Vec<f64> = (0..base_samples).map(|j| output(j, 0)).collect();
-    let f_b: Vec<f64> = (0..base_samples).map(|j| output(j, d + 1)).collect();
-    let f_ab: Vec<Vec<f64>> = (0..d)
-        .map(|i| (0..base_samples).map(|j| output(j, 1 + i)).collect())
-        .collect();
+    let column = |block_row: usize| -> Vec<f64> {
+        (0..base_samples).map(|j| output(j, block_row)).collect()
+    };
+    let f_a = column(0);
+    let f_b = column(rows_per_sample - 1);
+    let f_ab: Vec<Vec<f64>> = (0..d).map(|i| column(1 + i)).collect();
+    let f_ba: Vec<Vec<f64>> = if second {
+        (0..d).map(|i| column(1 + d + i)).collect()
+    } else {
+        Vec::new()
+    };
+    let columns = SaltelliColumns {
+        f_a: &f_a,
+        f_b: &f_b,
+        f_ab: &f_ab,
+        f_ba: &f_ba,
+    };
 
     let all_samples: Vec<usize> = (0..base_samples).collect();
     let point = sobol_estimates(&f_a, &f_b, &f_ab, &all_samples);
+    let point_pairs = second_order_estimates(&columns, &pairs, &point, &all_samples);
 
     let mut rng = DesignRng::new(seed);
     let mut resample = vec![0usize; base_samples];
     // Grown by push rather than preallocated: num_resamples comes from the user.
     let mut bootstrap_s1 = vec![Vec::new(); d];
     let mut bootstrap_st = vec![Vec::new(); d];
+    let mut bootstrap_s2 = vec![Vec::new(); pairs.len()];
     for _ in 0..num_resamples {
         for index in resample.iter_mut() {
             *index = rng.below_usize(base_samples);
         }
-        for (i, (s1, st)) in sobol_estimates(&f_a, &f_b, &f_ab, &resample)
-            .into_iter()
-            .enumerate()
-        {
+        let estimates = sobol_estimates(&f_a, &f_b, &f_ab, &resample);
+        let pair_estimates = second_order_estimates(&columns, &pairs, &estimates, &resample);
+        for (i, (s1, st)) in estimates.into_iter().enumerate() {
             bootstrap_s1[i].push(s1);
             bootstrap_st[i].push(st);
         }
+        for (p, s2) in pair_estimates.into_iter().enumerate() {
+            bootstrap_s2[p].push(s2);
+        }
     }
 
-    Ok(point
-        .into_iter()
-        .enumerate()
-        .map(|(i, (s1, st))| SobolIndex {
-            s1,
-            s1_conf: z * sample_std_dev(&bootstrap_s1[i]),
-            st,
-            st_conf: z * sample_std_dev(&bootstrap_st[i]),
+    Ok(SobolSecondOrder {
+        first: point
+            .into_iter()
+            .enumerate()
+            .map(|(i, (s1, st))| SobolIndex {
+                s1,
+                s1_conf: z * sample_std_dev(&bootstrap_s1[i]),
+                st,
+                st_conf: z * sample_std_dev(&bootstrap_st[i]),
+            })
+            .collect(),
+        pairs: pairs
+            .iter()
+            .zip(point_pairs)
+            .enumerate()
+            .map(|(p, (&(i, j), s2))| SobolPair {
+                i,
+                j,
+                s2,
+                s2_conf: z * sample_std_dev(&bootstrap_s2[p]),
+            })
+            .collect(),
+    })
+}
+
+/// The standardised outputs of a Saltelli design, one vector per block row (`f_ba` empty for
+/// a first-order design).
+struct SaltelliColumns<'a> {
+    f_a: &'a [f64],
+    f_b: &'a [f64],
+    f_ab: &'a [Vec<f64>],
+    f_ba: &'a [Vec<f64>],
+}
+
+/// S2_ij for every pair over the base samples listed in `samples`, from the (S1, ST) of the
+/// same samples: SALib's `second_order`,
+/// `mean(BA_i AB_j - A B) / var(concat(A, B)) - S1_i - S1_j`.
+fn second_order_estimates(
+    columns: &SaltelliColumns<'_>,
+    pairs: &[(usize, usize)],
+    first: &[(f64, f64)],
+    samples: &[usize],
+) -> Vec<f64> {
+    if pairs.is_empty() {
+        return Vec::new();
+    }
+    let (f_a, f_b) = (columns.f_a, columns.f_b);
+    let count = samples.len() as f64;
+    let variance = saltelli_variance(f_a, f_b, samples);
+    pairs
+        .iter()
+        .map(|&(i, j)| {
+            if variance <= f64::EPSILON {
+                return 0.0;
+            }
+            let (f_bai, f_abj) = (&columns.f_ba[i], &columns.f_ab[j]);
+            let joint = samples
+                .iter()
+                .map(|&s| f_bai[s] * f_abj[s] - f_a[s] * f_b[s])
+                .sum::<f64>()
+                / count;
+            joint / variance - first[i].0 - first[j].0
         })
-        .collect())
+        .collect()
+}
+
+/// Population variance of concat(f_A[samples], f_B[samples]), two-pass (SALib's
+/// `np.var(np.r_[A, B])`).
+fn saltelli_variance(f_a: &[f64], f_b: &[f64], samples: &[usize]) -> f64 {
+    let count = samples.len() as f64;
+    let mean = samples.iter().map(|&j| f_a[j] + f_b[j]).sum::<f64>() / (2.0 * count);
+    samples
+        .iter()
+        .map(|&j| square(f_a[j] - mean) + square(f_b[j] - mean))
+        .sum::<f64>()
+        / (2.0 * count)
 }
 
 /// (S1_i, ST_i) for every parameter over the base samples listed in `samples` (all of them for
@@ -163,13 +331,7 @@ fn sobol_estimates(
     samples: &[usize],
 ) -> Vec<(f64, f64)> {
     let count = samples.len() as f64;
-    // Population variance of concat(f_A[samples], f_B[samples]), two-pass.
-    let mean = samples.iter().map(|&j| f_a[j] + f_b[j]).sum::<f64>() / (2.0 * count);
-    let variance = samples
-        .iter()
-        .map(|&j| square(f_a[j] - mean) + square(f_b[j] - mean))
-        .sum::<f64>()
-        / (2.0 * count);
+    let variance = saltelli_variance(f_a, f_b, samples);
     f_ab.iter()
         .map(|f_abi| {
             if variance <= f64::EPSILON {
@@ -466,6 +628,124 @@ mod tests {
         (0.431_888_121_778_293_8, 0.420_288_552_672_366_5),
         (0.002_071_498_948_331_945_3, 0.281_592_790_725_084_5),
     ];
+
+    /// S1, ST and S2 equal SALib 1.6.0 `sobol.analyze(problem, Y, calc_second_order=True)` on
+    /// the same outputs: Y = Ishigami on our second-order design, printed by
+    /// `cargo run -q -p design --example saltelli_outputs -- N D SEED` and fed to
+    /// `scripts/salib-reference.py D`, which printed these constants. Two cases: d = 3, and
+    /// d = 5 with two inert parameters (exact zeros, and S2 of an inert pair).
+    #[test]
+    fn second_order_point_estimates_match_salib() {
+        for (n, d, seed, first, pairs) in [
+            (
+                64,
+                3,
+                11,
+                &SALIB_SECOND_ORDER_N64_D3_SEED11[..],
+                &SALIB_S2_N64_D3_SEED11[..],
+            ),
+            (
+                32,
+                5,
+                4,
+                &SALIB_SECOND_ORDER_N32_D5_SEED4[..],
+                &SALIB_S2_N32_D5_SEED4[..],
+            ),
+        ] {
+            let rows = crate::saltelli_of(n, d, seed, SaltelliOrder::Second).unwrap();
+            let y: Vec<f64> = rows
+                .iter()
+                .map(|u| ishigami_unit(&[u[0], u[d / 2], u[d - 1]], ISHIGAMI_A, ISHIGAMI_B))
+                .collect();
+            let indices = sobol_indices_second_order(&y, d, 0.95, 100, 1).unwrap();
+            assert_eq!(indices.first.len(), first.len());
+            for (index, (s1, st)) in indices.first.iter().zip(first) {
+                assert!((index.s1 - s1).abs() < 1e-12, "d={d} {index:?} vs S1 {s1}");
+                assert!((index.st - st).abs() < 1e-12, "d={d} {index:?} vs ST {st}");
+            }
+            assert_eq!(indices.pairs.len(), pairs.len());
+            for (pair, &(i, j, s2)) in indices.pairs.iter().zip(pairs) {
+                assert_eq!((pair.i, pair.j), (i, j));
+                assert!((pair.s2 - s2).abs() < 1e-12, "d={d} {pair:?} vs S2 {s2}");
+                assert!(pair.s2_conf >= 0.0, "{pair:?}");
+            }
+            // The first-order estimates of a second-order design are those of the first-order
+            // design's A, AB and B rows, standardised over every output.
+            assert!(indices.first.iter().all(|i| i.s1_conf.is_finite()));
+        }
+    }
+    // SALib 1.6.0, NumPy 2.4.6: 512 outputs, d = 3.
+    const SALIB_SECOND_ORDER_N64_D3_SEED11: [(f64, f64); 3] = [
+        (0.2211107564827812, 0.4831035556220059),
+        (0.4318880189313902, 0.4202885526723665),
+        (0.002071638990612142, 0.2815927907250845),
+    ];
+    const SALIB_S2_N64_D3_SEED11: [(usize, usize, f64); 3] = [
+        (0, 1, 0.0760372853253814),
+        (0, 2, 0.3439387858519434),
+        (1, 2, -0.07968119432657457),
+    ];
+    // SALib 1.6.0, NumPy 2.4.6: 384 outputs, d = 5 (x2 and x4 inert).
+    const SALIB_SECOND_ORDER_N32_D5_SEED4: [(f64, f64); 5] = [
+        (0.23269898358876046, 0.9418634332093095),
+        (0.0, 0.0),
+        (0.5654856581898803, 0.5644400469811282),
+        (0.0, 0.0),
+        (-0.0841678620718356, 0.32419353645687066),
+    ];
+    const SALIB_S2_N32_D5_SEED4: [(usize, usize, f64); 10] = [
+        (0, 1, 0.31640004922311665),
+        (0, 2, 0.05061271373108911),
+        (0, 3, 0.31640004922311665),
+        (0, 4, 0.6360553682407313),
+        (1, 2, 0.0),
+        (1, 3, 0.0),
+        (1, 4, -2.7755575615628914e-17),
+        (2, 3, -0.0671187730627858),
+        (2, 4, 0.26369611307452323),
+        (3, 4, -2.7755575615628914e-17),
+    ];
+
+    /// Ishigami & Homma (1990), a = 7, b = 0.1: the only interaction is x1-x3, with
+    /// S13 = V13 / V = (8 b^2 pi^8 / 225) / V = 0.2437 (`ishigami::analytic_indices`:
+    /// ST_3 - S1_3), and S12 = S23 = 0. Saltelli's (2002) S2 estimator at N = 4096 must hold
+    /// them within its 95 % bootstrap half-widths (Saltelli 2002 notes it converges slowly:
+    /// the half-widths are checked to stay below 0.1).
+    #[test]
+    fn ishigami_second_order_indices_contain_the_analytic_interaction() {
+        let d = 3;
+        let rows = crate::saltelli_of(4096, d, 2024, SaltelliOrder::Second).unwrap();
+        let y = ishigami_rows(&rows);
+        let indices = sobol_indices_second_order(&y, d, 0.95, 100, 7).unwrap();
+        let exact = analytic_indices(ISHIGAMI_A, ISHIGAMI_B);
+        let s13 = exact[2].1 - exact[2].0;
+        for (pair, want) in indices.pairs.iter().zip([0.0, s13, 0.0]) {
+            assert!(pair.s2_conf > 0.0 && pair.s2_conf < 0.1, "{pair:?}");
+            assert!((pair.s2 - want).abs() <= pair.s2_conf, "{pair:?} vs {want}");
+        }
+        for (index, (s1, st)) in indices.first.iter().zip(exact) {
+            assert!((index.s1 - s1).abs() <= index.s1_conf, "{index:?} vs {s1}");
+            assert!((index.st - st).abs() <= index.st_conf, "{index:?} vs {st}");
+        }
+    }
+
+    /// A second-order design with the wrong number of rows is refused, naming the layout.
+    #[test]
+    fn second_order_shapes_are_checked() {
+        let y = vec![1.0; 2 * (2 * 3 + 2)];
+        assert!(sobol_indices_second_order(&y, 3, 0.95, 10, 1).is_ok());
+        let e = sobol_indices_second_order(&y[..10], 3, 0.95, 10, 1).unwrap_err();
+        assert!(e.to_string().contains("2d + 2"), "{e}");
+        let constant = sobol_indices_second_order(&y, 3, 0.95, 10, 1).unwrap();
+        assert!(constant
+            .pairs
+            .iter()
+            .all(|p| p.s2 == 0.0 && p.s2_conf == 0.0));
+        assert_eq!(
+            parameter_pairs(4).collect::<Vec<_>>(),
+            [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)]
+        );
+    }
 
     /// y = sum c_i x_i: first-order and total indices are both c_i^2 Var(x) / Var(y) =
     /// c_i^2 / sum c^2 (additive model, Sobol' 1993), and the estimators are exact up to

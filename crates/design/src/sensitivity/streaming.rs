@@ -3,11 +3,16 @@
 //! the parent module ([`super::sobol_indices`], [`super::morris_indices`]) and Poisson
 //! bootstrap intervals.
 //!
-//! A block is one base sample of a Saltelli design (its d + 2 runs) or one Morris trajectory
-//! (d + 1 runs); blocks arrive in run_id order, more than once: each estimator reads the table
-//! in a fixed number of passes ([`SOBOL_PASSES`], [`MORRIS_PASSES`]) and keeps a few sums per
-//! parameter and per resample. A block with a non-finite output (a failed run, an undefined
-//! metric) is dropped, as the in-memory path drops it.
+//! A block is one base sample of a Saltelli design (its d + 2 runs, or 2d + 2 with the
+//! second-order rows) or one Morris trajectory (d + 1 runs); blocks arrive in run_id order,
+//! more than once: each estimator reads the table in a fixed number of passes
+//! ([`SOBOL_PASSES`], [`MORRIS_PASSES`]) and keeps a few sums per parameter (and pair) and per
+//! resample. A block with a non-finite output (a failed run, an undefined metric) is dropped,
+//! as the in-memory path drops it.
+//!
+//! One driver, [`run_passes`], feeds every estimator (anything [`StreamEstimator`]) from any
+//! source of blocks: the runs table read batch by batch (`sweep`'s indices), or outputs held
+//! in memory ([`run_in_memory`], the tests' check against the in-memory estimators).
 //!
 //! Equal point estimates, to the bit: the in-memory estimators standardise the outputs with
 //! their mean and standard deviation, then take means of products of the standardised values.
@@ -18,7 +23,7 @@
 //! |---|---|---|
 //! | 1 | which blocks are kept; sum of the outputs (their mean) | elementary effects: sums of EE and of abs(EE) (mu, mu_star) |
 //! | 2 | sum of squared deviations (the standard deviation) | sum of squared deviations of EE (sigma) |
-//! | 3 | sums of f_A + f_B, f_B (f_ABi - f_A), (f_A - f_ABi)^2 | |
+//! | 3 | sums of f_A + f_B, f_B (f_ABi - f_A), (f_A - f_ABi)^2 (and f_BAi f_ABj - f_A f_B) | |
 //! | 4 | sum of squared deviations of f_A, f_B (the variance) | |
 //!
 //! Intervals: the Poisson bootstrap (Hanley & MacGibbon 2006, "Creating non-parametric
@@ -33,9 +38,12 @@
 //! (resamples whose weights are all zero are skipped); the interval half-width is SALib's,
 //! `Phi^-1(0.5 + conf_level / 2)` times the standard deviation (ddof = 1) of the estimates.
 
-use super::{confidence_multiplier, sample_std_dev, square, MorrisIndex, SobolIndex};
+use super::{
+    confidence_multiplier, parameter_pairs, sample_std_dev, square, MorrisIndex, SobolIndex,
+    SobolPair, SobolSecondOrder,
+};
 use crate::rng::{DesignRng, BOOTSTRAP_DOMAIN};
-use crate::DesignError;
+use crate::{DesignError, SaltelliOrder};
 
 /// Passes over the table the Sobol' estimator needs.
 pub const SOBOL_PASSES: usize = 4;
@@ -81,10 +89,133 @@ impl PoissonWeights {
     }
 }
 
-/// Streaming first- and total-order Sobol' indices of one output (see the module docs).
+/// One estimator of the streaming passes: it reads every block of the table once per pass, in
+/// block order, and closes each pass before the next. [`run_passes`] drives it.
+pub trait StreamEstimator {
+    /// Passes over the table it needs.
+    fn passes(&self) -> usize;
+
+    /// Whether pass `pass` (0-based) reads the bootstrap weights.
+    fn needs_weights(&self, pass: usize) -> bool;
+
+    /// Feeds one block in pass `pass`: its unit-cube `rows` (empty when the estimator does not
+    /// read them), its outputs `y` and its bootstrap `weights` (one per resample; only
+    /// meaningful in the passes that need them).
+    ///
+    /// # Errors
+    /// A block that cannot belong to the estimator's design (a Morris step that moves two
+    /// factors, ...): the caller records it as that estimator's failure.
+    fn block(
+        &mut self,
+        pass: usize,
+        rows: &[Vec<f64>],
+        y: &[f64],
+        weights: &[f64],
+    ) -> Result<(), DesignError>;
+
+    /// Closes pass `pass`: the means and deviations the next pass needs.
+    fn end_pass(&mut self, pass: usize);
+}
+
+/// One block as a source hands it to [`run_passes`]: its index in the design, its unit-cube
+/// rows (empty unless an estimator reads them) and one output vector per estimator.
+#[derive(Debug, Clone, Copy)]
+pub struct Block<'a> {
+    /// 0-based block index (base sample or trajectory): it keys the block's bootstrap weights.
+    pub index: u64,
+    /// The block's unit-cube rows (Morris trajectories), or empty.
+    pub rows: &'a [Vec<f64>],
+    /// The block's outputs, one vector per estimator, in the estimators' order.
+    pub outputs: &'a [Vec<f64>],
+}
+
+/// The one streaming pass driver: `estimators` read every block in as many passes as the
+/// most demanding of them needs. `each_pass` is called once per pass and must hand every block
+/// of the table, in block order, to the visitor it is given. The bootstrap weights of block b
+/// come from `bootstrap_seed` and b alone ([`PoissonWeights`]), `resamples` per block.
+///
+/// Returns, per estimator, the first error one of its blocks gave (None: none did; an
+/// estimator that failed on a block is still fed the others, and its `finish` decides).
+///
+/// # Errors
+/// Whatever `each_pass` returns (a table that cannot be read), at once.
+pub fn run_passes<E: StreamEstimator, X>(
+    estimators: &mut [E],
+    bootstrap_seed: u64,
+    resamples: usize,
+    mut each_pass: impl FnMut(&mut dyn FnMut(Block<'_>)) -> Result<(), X>,
+) -> Result<Vec<Option<DesignError>>, X> {
+    let weights = PoissonWeights::new(bootstrap_seed);
+    let mut w = vec![0.0; resamples];
+    let mut failures: Vec<Option<DesignError>> = vec![None; estimators.len()];
+    let passes = estimators.iter().map(|e| e.passes()).max().unwrap_or(0);
+    for pass in 0..passes {
+        let needs_weights = estimators.iter().any(|e| e.needs_weights(pass));
+        each_pass(&mut |block: Block<'_>| {
+            if needs_weights {
+                weights.block(block.index, &mut w);
+            }
+            let fed = estimators.iter_mut().zip(block.outputs).zip(&mut failures);
+            for ((estimator, y), failure) in fed {
+                if pass < estimator.passes() {
+                    if let Err(e) = estimator.block(pass, block.rows, y, &w) {
+                        failure.get_or_insert(e);
+                    }
+                }
+            }
+        })?;
+        for estimator in estimators.iter_mut() {
+            if pass < estimator.passes() {
+                estimator.end_pass(pass);
+            }
+        }
+    }
+    Ok(failures)
+}
+
+/// [`run_passes`] over a design and its outputs held in memory: `rows` the unit-cube rows (or
+/// empty when the estimators do not read them), `outputs` one vector per estimator, in blocks
+/// of `block_len` runs (a last, shorter block is passed as it is).
+pub fn run_in_memory<E: StreamEstimator>(
+    estimators: &mut [E],
+    rows: &[Vec<f64>],
+    outputs: &[&[f64]],
+    block_len: usize,
+    bootstrap_seed: u64,
+    resamples: usize,
+) -> Vec<Option<DesignError>> {
+    let runs = outputs.iter().map(|y| y.len()).max().unwrap_or(0);
+    let result: Result<_, std::convert::Infallible> =
+        run_passes(estimators, bootstrap_seed, resamples, |visit| {
+            for (b, start) in (0..runs).step_by(block_len.max(1)).enumerate() {
+                let end = (start + block_len).min(runs);
+                let block_outputs: Vec<Vec<f64>> =
+                    outputs.iter().map(|y| y[start..end].to_vec()).collect();
+                let block_rows = if rows.is_empty() {
+                    &[][..]
+                } else {
+                    &rows[start..end]
+                };
+                visit(Block {
+                    index: b as u64,
+                    rows: block_rows,
+                    outputs: &block_outputs,
+                });
+            }
+            Ok(())
+        });
+    let Ok(failures) = result;
+    failures
+}
+
+/// Streaming first-, total- and (optionally) second-order Sobol' indices of one output (see
+/// the module docs).
 #[derive(Debug, Clone)]
 pub struct SobolStream {
     d: usize,
+    order: SaltelliOrder,
+    block_len: usize,
+    pairs: Vec<(usize, usize)>,
     resamples: usize,
     z: f64,
     blocks: usize,
@@ -102,10 +233,12 @@ pub struct SobolStream {
     sum_ab: f64,
     first_sums: Vec<f64>,
     total_sums: Vec<f64>,
+    pair_sums: Vec<f64>,
     w: Vec<f64>,
     w_ab: Vec<f64>,
     w_first: Vec<f64>,
     w_total: Vec<f64>,
+    w_pair: Vec<f64>,
     // Pass 4.
     mean_ab: f64,
     var_sum: f64,
@@ -114,19 +247,49 @@ pub struct SobolStream {
 }
 
 impl SobolStream {
-    /// An estimator for `d` parameters with `num_resamples` bootstrap resamples.
+    /// A first- and total-order estimator for `d` parameters with `num_resamples` bootstrap
+    /// resamples (blocks of d + 2 outputs).
     ///
     /// # Errors
     /// [`DesignError::ZeroDimensions`], [`DesignError::InvalidConfidenceLevel`],
     /// [`DesignError::TooFewResamples`].
     pub fn new(d: usize, conf_level: f64, num_resamples: usize) -> Result<Self, DesignError> {
+        Self::of_order(d, SaltelliOrder::First, conf_level, num_resamples)
+    }
+
+    /// An estimator of a Saltelli design of `order`: with [`SaltelliOrder::Second`], blocks of
+    /// 2d + 2 outputs and the second-order indices too.
+    ///
+    /// # Errors
+    /// As [`SobolStream::new`]; [`DesignError::TooLarge`] when the sums per resample overflow.
+    pub fn of_order(
+        d: usize,
+        order: SaltelliOrder,
+        conf_level: f64,
+        num_resamples: usize,
+    ) -> Result<Self, DesignError> {
         if d == 0 {
             return Err(DesignError::ZeroDimensions);
         }
         let z = confidence_multiplier(conf_level, num_resamples)?;
         let r = num_resamples;
+        let block_len = order.rows_per_sample(d).ok_or(DesignError::TooLarge {
+            what: format!("the rows per base sample overflow for d = {d}"),
+        })?;
+        let pairs: Vec<(usize, usize)> = if order == SaltelliOrder::Second {
+            parameter_pairs(d).collect()
+        } else {
+            Vec::new()
+        };
+        let too_large = || DesignError::TooLarge {
+            what: format!("{r} resamples of {} indices", d + pairs.len()),
+        };
+        let per_pair = r.checked_mul(pairs.len()).ok_or_else(too_large)?;
+        let per_parameter = r.checked_mul(d).ok_or_else(too_large)?;
         Ok(Self {
             d,
+            order,
+            block_len,
             resamples: r,
             z,
             blocks: 0,
@@ -141,10 +304,13 @@ impl SobolStream {
             sum_ab: -0.0,
             first_sums: vec![-0.0; d],
             total_sums: vec![-0.0; d],
+            pair_sums: vec![-0.0; pairs.len()],
             w: vec![0.0; r],
             w_ab: vec![0.0; r],
-            w_first: vec![0.0; r * d],
-            w_total: vec![0.0; r * d],
+            w_first: vec![0.0; per_parameter],
+            w_total: vec![0.0; per_parameter],
+            w_pair: vec![0.0; per_pair],
+            pairs,
             mean_ab: 0.0,
             var_sum: -0.0,
             w_mean: vec![0.0; r],
@@ -157,6 +323,16 @@ impl SobolStream {
         pass >= 2
     }
 
+    /// Runs per block: d + 2, or 2d + 2 with the second-order rows.
+    pub fn block_len(&self) -> usize {
+        self.block_len
+    }
+
+    /// The order of the design it reads.
+    pub fn order(&self) -> SaltelliOrder {
+        self.order
+    }
+
     /// Blocks seen and blocks kept (all outputs finite).
     pub fn blocks(&self) -> (usize, usize) {
         (self.blocks, self.kept)
@@ -166,11 +342,12 @@ impl SobolStream {
         !self.constant && self.std_dev > 0.0
     }
 
-    /// Feeds block `y` (`f(A_j), f(AB_j^(1..d)), f(B_j)`) in pass `pass`, with its bootstrap
-    /// `weights` (one per resample; only read in the passes that need them).
-    pub fn block(&mut self, pass: usize, y: &[f64], weights: &[f64]) {
+    /// Feeds block `y` (`f(A_j), f(AB_j^(1..d)), [f(BA_j^(1..d)),] f(B_j)`) in pass `pass`,
+    /// with its bootstrap `weights` (one per resample; only read in the passes that need them).
+    pub fn feed(&mut self, pass: usize, y: &[f64], weights: &[f64]) {
         let d = self.d;
-        let complete = y.len() == d + 2 && y.iter().all(|v| v.is_finite());
+        let b_row = self.block_len - 1;
+        let complete = y.len() == self.block_len && y.iter().all(|v| v.is_finite());
         if pass == 0 {
             self.blocks += 1;
         }
@@ -197,13 +374,19 @@ impl SobolStream {
             2 | 3 if !self.standardised() => {}
             2 => {
                 let s = |v: f64| (v - self.mean) / self.std_dev;
-                let (fa, fb) = (s(y[0]), s(y[d + 1]));
+                let (fa, fb) = (s(y[0]), s(y[b_row]));
                 self.sum_ab += fa + fb;
                 for i in 0..d {
                     let fab = s(y[1 + i]);
                     self.first_sums[i] += fb * (fab - fa);
                     self.total_sums[i] += square(fa - fab);
                 }
+                // SALib's second_order: BA_i AB_j - A B, for each pair i < j.
+                let joint = |i: usize, j: usize| s(y[1 + d + i]) * s(y[1 + j]) - fa * fb;
+                for (p, &(i, j)) in self.pairs.iter().enumerate() {
+                    self.pair_sums[p] += joint(i, j);
+                }
+                let pair_count = self.pairs.len();
                 for (r, &w) in weights.iter().enumerate().take(self.resamples) {
                     if w == 0.0 {
                         continue;
@@ -215,11 +398,14 @@ impl SobolStream {
                         self.w_first[r * d + i] += w * (fb * (fab - fa));
                         self.w_total[r * d + i] += w * square(fa - fab);
                     }
+                    for (p, &(i, j)) in self.pairs.iter().enumerate() {
+                        self.w_pair[r * pair_count + p] += w * joint(i, j);
+                    }
                 }
             }
             3 => {
                 let s = |v: f64| (v - self.mean) / self.std_dev;
-                let (fa, fb) = (s(y[0]), s(y[d + 1]));
+                let (fa, fb) = (s(y[0]), s(y[b_row]));
                 self.var_sum += square(fa - self.mean_ab) + square(fb - self.mean_ab);
                 for (r, &w) in weights.iter().enumerate().take(self.resamples) {
                     if w != 0.0 {
@@ -251,11 +437,20 @@ impl SobolStream {
         }
     }
 
-    /// The indices after the last pass.
+    /// The first- and total-order indices after the last pass.
     ///
     /// # Errors
     /// [`DesignError::ShapeMismatch`] with fewer than 2 kept base samples.
     pub fn finish(&self) -> Result<Vec<SobolIndex>, DesignError> {
+        self.finish_all().map(|indices| indices.first)
+    }
+
+    /// Every index after the last pass: first and total order, and the pairs' second order
+    /// (none for a first-order design).
+    ///
+    /// # Errors
+    /// [`DesignError::ShapeMismatch`] with fewer than 2 kept base samples.
+    pub fn finish_all(&self) -> Result<SobolSecondOrder, DesignError> {
         let d = self.d;
         if self.kept < 2 {
             return Err(DesignError::ShapeMismatch {
@@ -267,15 +462,25 @@ impl SobolStream {
         }
         if !self.standardised() {
             // Constant output: every index is 0, as SALib returns.
-            return Ok(vec![
-                SobolIndex {
-                    s1: 0.0,
-                    s1_conf: 0.0,
-                    st: 0.0,
-                    st_conf: 0.0,
-                };
-                d
-            ]);
+            let zero = SobolIndex {
+                s1: 0.0,
+                s1_conf: 0.0,
+                st: 0.0,
+                st_conf: 0.0,
+            };
+            return Ok(SobolSecondOrder {
+                first: vec![zero; d],
+                pairs: self
+                    .pairs
+                    .iter()
+                    .map(|&(i, j)| SobolPair {
+                        i,
+                        j,
+                        s2: 0.0,
+                        s2_conf: 0.0,
+                    })
+                    .collect(),
+            });
         }
         let count = self.kept as f64;
         let variance = self.var_sum / (2.0 * count);
@@ -286,8 +491,19 @@ impl SobolStream {
                 (first / variance, total / variance)
             }
         };
+        // The in-memory estimator's S2: joint / Var - S1_i - S1_j, in that order of operations.
+        let pair_estimate = |joint: f64, variance: f64, s1: &[f64], (i, j): (usize, usize)| {
+            if variance <= f64::EPSILON {
+                0.0
+            } else {
+                joint / variance - s1[i] - s1[j]
+            }
+        };
+        let pair_count = self.pairs.len();
         let mut boot_s1 = vec![Vec::new(); d];
         let mut boot_st = vec![Vec::new(); d];
+        let mut boot_s2 = vec![Vec::new(); pair_count];
+        let mut s1_r = vec![0.0; d];
         for r in 0..self.resamples {
             let w = self.w[r];
             if w <= 0.0 {
@@ -300,11 +516,16 @@ impl SobolStream {
                     self.w_total[r * d + i] / (2.0 * w),
                     variance_r,
                 );
+                s1_r[i] = s1;
                 boot_s1[i].push(s1);
                 boot_st[i].push(st);
             }
+            for (p, &pair) in self.pairs.iter().enumerate() {
+                let joint = self.w_pair[r * pair_count + p] / w;
+                boot_s2[p].push(pair_estimate(joint, variance_r, &s1_r, pair));
+            }
         }
-        Ok((0..d)
+        let first: Vec<SobolIndex> = (0..d)
             .map(|i| {
                 let (s1, st) = estimate(
                     self.first_sums[i] / count,
@@ -318,7 +539,45 @@ impl SobolStream {
                     st_conf: self.z * sample_std_dev(&boot_st[i]),
                 }
             })
-            .collect())
+            .collect();
+        let s1: Vec<f64> = first.iter().map(|index| index.s1).collect();
+        let pairs = self
+            .pairs
+            .iter()
+            .enumerate()
+            .map(|(p, &(i, j))| SobolPair {
+                i,
+                j,
+                s2: pair_estimate(self.pair_sums[p] / count, variance, &s1, (i, j)),
+                s2_conf: self.z * sample_std_dev(&boot_s2[p]),
+            })
+            .collect();
+        Ok(SobolSecondOrder { first, pairs })
+    }
+}
+
+impl StreamEstimator for SobolStream {
+    fn passes(&self) -> usize {
+        SOBOL_PASSES
+    }
+
+    fn needs_weights(&self, pass: usize) -> bool {
+        SobolStream::needs_weights(pass)
+    }
+
+    fn block(
+        &mut self,
+        pass: usize,
+        _rows: &[Vec<f64>],
+        y: &[f64],
+        weights: &[f64],
+    ) -> Result<(), DesignError> {
+        self.feed(pass, y, weights);
+        Ok(())
+    }
+
+    fn end_pass(&mut self, pass: usize) {
+        SobolStream::end_pass(self, pass);
     }
 }
 
@@ -386,7 +645,7 @@ impl MorrisStream {
     ///
     /// # Errors
     /// Those of [`super::elementary_effects`] when `x` is not a Morris trajectory.
-    pub fn block(
+    pub fn feed(
         &mut self,
         pass: usize,
         x: &[Vec<f64>],
@@ -472,8 +731,48 @@ impl MorrisStream {
     }
 }
 
-/// Runs a [`SobolStream`] over outputs held in memory (the tests' check against the
+impl StreamEstimator for MorrisStream {
+    fn passes(&self) -> usize {
+        MORRIS_PASSES
+    }
+
+    fn needs_weights(&self, pass: usize) -> bool {
+        MorrisStream::needs_weights(pass)
+    }
+
+    fn block(
+        &mut self,
+        pass: usize,
+        rows: &[Vec<f64>],
+        y: &[f64],
+        weights: &[f64],
+    ) -> Result<(), DesignError> {
+        self.feed(pass, rows, y, weights)
+    }
+
+    fn end_pass(&mut self, pass: usize) {
+        MorrisStream::end_pass(self, pass);
+    }
+}
+
+/// A [`SobolStream`] of `order` over outputs held in memory (the tests' check against the
 /// in-memory estimator): `y` in the Saltelli row order.
+#[cfg(test)]
+fn sobol_streamed_of(
+    y: &[f64],
+    d: usize,
+    order: SaltelliOrder,
+    conf_level: f64,
+    num_resamples: usize,
+    seed: u64,
+) -> Result<SobolSecondOrder, DesignError> {
+    let mut stream = [SobolStream::of_order(d, order, conf_level, num_resamples)?];
+    let block_len = stream[0].block_len();
+    run_in_memory(&mut stream, &[], &[y], block_len, seed, num_resamples);
+    stream[0].finish_all()
+}
+
+/// [`sobol_streamed_of`] of a first-order design.
 #[cfg(test)]
 fn sobol_streamed(
     y: &[f64],
@@ -482,19 +781,8 @@ fn sobol_streamed(
     num_resamples: usize,
     seed: u64,
 ) -> Result<Vec<SobolIndex>, DesignError> {
-    let mut stream = SobolStream::new(d, conf_level, num_resamples)?;
-    let weights = PoissonWeights::new(seed);
-    let mut w = vec![0.0; num_resamples];
-    for pass in 0..SOBOL_PASSES {
-        for (b, block) in y.chunks(d + 2).enumerate() {
-            if SobolStream::needs_weights(pass) {
-                weights.block(b as u64, &mut w);
-            }
-            stream.block(pass, block, &w);
-        }
-        stream.end_pass(pass);
-    }
-    stream.finish()
+    sobol_streamed_of(y, d, SaltelliOrder::First, conf_level, num_resamples, seed)
+        .map(|indices| indices.first)
 }
 
 /// Runs a [`MorrisStream`] over a design and outputs held in memory (the tests' check).
@@ -508,27 +796,20 @@ fn morris_streamed(
     num_resamples: usize,
     seed: u64,
 ) -> Result<Vec<MorrisIndex>, DesignError> {
-    let mut stream = MorrisStream::new(d, levels, conf_level, num_resamples)?;
-    let weights = PoissonWeights::new(seed);
-    let mut w = vec![0.0; num_resamples];
-    for pass in 0..MORRIS_PASSES {
-        for (b, (xs, ys)) in x.chunks(d + 1).zip(y.chunks(d + 1)).enumerate() {
-            if MorrisStream::needs_weights(pass) {
-                weights.block(b as u64, &mut w);
-            }
-            stream.block(pass, xs, ys, &w)?;
-        }
-        stream.end_pass(pass);
+    let mut stream = [MorrisStream::new(d, levels, conf_level, num_resamples)?];
+    let failures = run_in_memory(&mut stream, x, &[y], d + 1, seed, num_resamples);
+    if let Some(e) = failures.into_iter().flatten().next() {
+        return Err(e);
     }
-    stream.finish()
+    stream[0].finish()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::ishigami::{analytic_indices, ishigami_rows, ishigami_unit, ISHIGAMI_A, ISHIGAMI_B};
-    use crate::sensitivity::{morris_indices, sobol_indices};
-    use crate::{morris, saltelli};
+    use crate::sensitivity::{morris_indices, sobol_indices, sobol_indices_second_order};
+    use crate::{morris, saltelli, saltelli_of};
 
     /// Poisson(1): mean 1, variance 1, P(0) = 1/e; every weight from the same (seed, block).
     #[test]
@@ -574,6 +855,25 @@ mod tests {
                 assert_eq!(m.s1.to_bits(), s.s1.to_bits(), "n={n} {m:?} {s:?}");
                 assert_eq!(m.st.to_bits(), s.st.to_bits(), "n={n} {m:?} {s:?}");
                 assert!(s.s1_conf.is_finite() && s.st_conf.is_finite());
+            }
+        }
+        for (n, d, seed) in [(64, 3, 11), (128, 5, 2), (2, 2, 9)] {
+            let rows = saltelli_of(n, d, seed, SaltelliOrder::Second).unwrap();
+            let y: Vec<f64> = rows
+                .iter()
+                .map(|u| ishigami_unit(&[u[0], u[d / 2], u[d - 1]], ISHIGAMI_A, ISHIGAMI_B) - 3.0)
+                .collect();
+            let memory = sobol_indices_second_order(&y, d, 0.95, 100, 1).unwrap();
+            let streamed = sobol_streamed_of(&y, d, SaltelliOrder::Second, 0.95, 100, 1).unwrap();
+            for (m, s) in memory.first.iter().zip(&streamed.first) {
+                assert_eq!(m.s1.to_bits(), s.s1.to_bits(), "n={n} {m:?} {s:?}");
+                assert_eq!(m.st.to_bits(), s.st.to_bits(), "n={n} {m:?} {s:?}");
+            }
+            assert_eq!(streamed.pairs.len(), d * (d - 1) / 2);
+            for (m, s) in memory.pairs.iter().zip(&streamed.pairs) {
+                assert_eq!((m.i, m.j), (s.i, s.j));
+                assert_eq!(m.s2.to_bits(), s.s2.to_bits(), "n={n} {m:?} {s:?}");
+                assert!(s.s2_conf.is_finite() && s.s2_conf >= 0.0, "{s:?}");
             }
         }
         for (r, d, levels, seed) in [(10, 3, 4, 21), (200, 4, 6, 3), (1, 2, 4, 5)] {

@@ -10,6 +10,20 @@ pub const MAX_RUNS: usize = 10_000_000_000;
 /// Most bootstrap resamples of sensitivity intervals (SALib's default is 100).
 pub const MAX_RESAMPLES: usize = 100_000;
 
+/// Most runs a polynomial chaos study may fit (`sensitivity = "pce"`): the expansion is
+/// fitted in memory, one design matrix of runs x candidate terms at a time (at most 2 x 10^7
+/// elements), and a surrogate earns its keep on small designs; Saltelli's estimators, which
+/// stream, are the tool for more runs.
+pub const PCE_MAX_RUNS: usize = 20_000;
+
+/// Most bootstrap resamples of a polynomial chaos study: each one refits every metric's
+/// expansion.
+pub const PCE_MAX_RESAMPLES: usize = 1_000;
+
+/// Most sums (resamples x parameter pairs) the second-order bootstrap keeps per metric (8
+/// bytes each: 80 MB).
+pub const MAX_PAIR_SUMS: usize = 10_000_000;
+
 /// Most runs of a Latin hypercube. Its column permutations couple all its runs, so it cannot
 /// be computed run by run: every process, every shard included, generates it whole, 8 bytes
 /// per value (10^7 runs of 10 parameters: 800 MB).

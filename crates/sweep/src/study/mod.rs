@@ -8,7 +8,8 @@
 //!
 //! One module a job: [`schema`] (the file as written), [`model`] (the case tree or the
 //! Ishigami function), [`parameter`] (what is varied), [`sampler`] (sampler facts and rules),
-//! `metric_choice`, `rows` (the `list` rows), [`apply`] (values into the case),
+//! `metric_choice`, `rows` (the `list` rows), [`sensitivity`] (which indices, and the rules of
+//! their keys), [`apply`] (values into the case),
 //! [`hashing`] (the study's identity), [`limits`] and [`names`].
 
 pub mod apply;
@@ -21,13 +22,17 @@ pub mod parameter;
 mod rows;
 pub mod sampler;
 pub mod schema;
+pub mod sensitivity;
 
 pub use limits::{MAX_RESAMPLES, MAX_RUNS};
 pub use model::{prepare_model, StudyModel};
 pub use names::{check_folder_name, folder_of};
 pub use parameter::{Domain, ParamValue, Parameter, PARACHUTE_PATH};
 pub use sampler::SamplerKind;
-pub use schema::{DistributionKind, ParameterSpec, ReportKind, StudyFile, StudySection};
+pub use schema::{
+    DistributionKind, ParameterSpec, ReportKind, SensitivityMethod, StudyFile, StudySection,
+};
+pub use sensitivity::IndexKind;
 pub use sim_core::InputError;
 
 use crate::metrics::Metric;
@@ -108,6 +113,7 @@ impl Study {
         let sampler = SamplerKind::choose(file, &raw, &parameters)?;
         let levels = section.levels.unwrap_or(4);
         sampler::check_sampler(file, &section, sampler, &parameters, levels, &raw)?;
+        sensitivity::check_sensitivity(file, &section, sampler, parameters.len())?;
         let list_rows = if sampler == SamplerKind::List {
             rows::list_rows(file, &dir, &section, &raw.rows, &parameters)?
         } else {
@@ -182,7 +188,12 @@ impl Study {
                 .iter()
                 .map(|p| p.grid_len().unwrap_or(0))
                 .product(),
-            s => n * s.runs_per_sample(d),
+            s => n * s.runs_per_sample_in(&self.section, d),
         }
+    }
+
+    /// What `sensitivity.parquet` holds for this study (`None`: no indices).
+    pub fn index_kind(&self) -> Option<IndexKind> {
+        IndexKind::of(self.sampler, &self.section)
     }
 }

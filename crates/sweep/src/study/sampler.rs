@@ -71,7 +71,18 @@ impl SamplerKind {
         }
     }
 
-    /// Whether the study yields sensitivity indices (`sensitivity.parquet`).
+    /// Runs per sample of this sampler in a study whose `[study]` is `section`: as
+    /// [`SamplerKind::runs_per_sample`], with 2d + 2 for Saltelli's second-order design.
+    pub fn runs_per_sample_in(self, section: &StudySection, d: usize) -> usize {
+        if self == SamplerKind::Sobol && section.second_order {
+            2 * d + 2
+        } else {
+            self.runs_per_sample(d)
+        }
+    }
+
+    /// Whether the sampler's own design yields sensitivity indices (`sensitivity.parquet`);
+    /// `lhs` and `random` studies get them from a surrogate with `sensitivity = "pce"`.
     pub fn has_indices(self) -> bool {
         matches!(self, SamplerKind::Sobol | SamplerKind::Morris)
     }
@@ -162,7 +173,7 @@ pub fn check_sampler(
     // `samples` must not overflow the count or plan centuries of runs. The Latin hypercube
     // is generated whole, so it has a smaller cap; the grid's own cap is below.
     if let Some(n) = section.samples.filter(|_| sampler.needs_samples()) {
-        let per_sample = sampler.runs_per_sample(parameters.len());
+        let per_sample = sampler.runs_per_sample_in(section, parameters.len());
         if n.checked_mul(per_sample).is_none_or(|t| t > MAX_RUNS) {
             return err(
                 "study.samples",
@@ -217,7 +228,11 @@ pub fn check_sampler(
             if !n.is_power_of_two() || n < 2 {
                 return err(
                     "study.samples",
-                    format!("sobol needs a power of two >= 2 base samples N (runs = N (d + 2)); got {n}, nearest {}", n.next_power_of_two().max(2)),
+                    format!(
+                        "sobol needs a power of two >= 2 base samples N (runs = N ({})); got {n}, nearest {}",
+                        if section.second_order { "2d + 2" } else { "d + 2" },
+                        n.next_power_of_two().max(2)
+                    ),
                 );
             }
         }

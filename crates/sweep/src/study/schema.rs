@@ -46,6 +46,19 @@ pub struct StudySection {
     /// Bootstrap resamples of sensitivity intervals.
     #[serde(default = "default_num_resamples")]
     pub num_resamples: usize,
+    /// Sobol studies: Saltelli's N (2d + 2) design and the second-order indices S2 too.
+    #[serde(default)]
+    pub second_order: bool,
+    /// Indices from a surrogate of a sampled design (`lhs`, `random`) instead of none.
+    #[serde(default)]
+    pub sensitivity: Option<SensitivityMethod>,
+    /// `sensitivity = "pce"`: the leave-one-out error above which a metric's indices are
+    /// flagged as unreliable.
+    #[serde(default)]
+    pub max_loo_error: Option<f64>,
+    /// `sensitivity = "pce"`: the highest total degree the expansion may reach.
+    #[serde(default)]
+    pub pce_max_degree: Option<usize>,
     /// What `sweep report` draws for this study.
     #[serde(default)]
     pub report: ReportKind,
@@ -53,6 +66,24 @@ pub struct StudySection {
     /// coloured by its motion: `[["coning_half_angle_deg", "cd_eff_at_150000_ft"]]`.
     #[serde(default)]
     pub report_pairs: Vec<[String; 2]>,
+}
+
+/// How a sampled design's sensitivity indices are computed (`[study] sensitivity`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SensitivityMethod {
+    /// A sparse polynomial chaos expansion of each metric (the `surrogate` crate): S1, ST and
+    /// S2 in closed form from its coefficients, with its leave-one-out error.
+    Pce,
+}
+
+impl SensitivityMethod {
+    /// The name used in study files and in the `method` column.
+    pub fn name(self) -> &'static str {
+        match self {
+            SensitivityMethod::Pce => "pce",
+        }
+    }
 }
 
 /// What `sweep report` makes of a study (`[study] report`).
