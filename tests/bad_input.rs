@@ -683,6 +683,65 @@ fn catalogue() -> Vec<Case> {
             vec!["s.toml", "study.num_resamples", "expected 2 to"],
         ),
         Case::study(
+            "second order without sobol",
+            sampled("lhs", "samples = 40\nsecond_order = true", amplitude),
+            vec!["s.toml", "study.second_order", "only used by sampler \"sobol\"", "\"lhs\""],
+        ),
+        Case::study(
+            "second order with one parameter",
+            sampled("sobol", "samples = 8\nsecond_order = true", amplitude),
+            vec!["s.toml", "study.second_order", "pairs of parameters", "has 1"],
+        ),
+        Case::study(
+            "second order with pce",
+            sampled("lhs", "samples = 40\nsensitivity = \"pce\"\nsecond_order = true", amplitude),
+            vec!["s.toml", "study.second_order", "always gives S2"],
+        ),
+        Case::study(
+            "pce with a grid",
+            sampled(
+                "grid",
+                "sensitivity = \"pce\"",
+                "[[parameter]]\npath = \"wind.amplitude_fps\"\nvalues = [1.0, 2.0]",
+            ),
+            vec!["s.toml", "study.sensitivity", "\"lhs\" or \"random\"", "not \"grid\""],
+        ),
+        Case::study(
+            "pce with sobol",
+            sampled("sobol", "samples = 8\nsensitivity = \"pce\"", amplitude),
+            vec!["s.toml", "study.sensitivity", "remove `sensitivity`"],
+        ),
+        Case::study(
+            "unknown sensitivity method",
+            sampled("lhs", "samples = 40\nsensitivity = \"kriging\"", amplitude),
+            vec!["s.toml", "sensitivity", "pce"],
+        ),
+        Case::study(
+            "pce with too few runs",
+            sampled("random", "samples = 3\nsensitivity = \"pce\"", amplitude),
+            vec!["s.toml", "study.samples", "at least 2 (d + 1) = 4 runs", "got 3"],
+        ),
+        Case::study(
+            "pce with too many runs",
+            sampled("lhs", "samples = 50000\nsensitivity = \"pce\"", amplitude),
+            vec!["s.toml", "study.samples", "at most 20000 runs", "\"sobol\""],
+        ),
+        Case::study(
+            "max_loo_error without pce",
+            sampled("lhs", "samples = 40\nmax_loo_error = 0.1", amplitude),
+            vec!["s.toml", "study.max_loo_error", "only used with sensitivity = \"pce\""],
+        ),
+        Case::study(
+            "max_loo_error out of range",
+            sampled("lhs", "samples = 40\nsensitivity = \"pce\"\nmax_loo_error = 5.0", amplitude),
+            vec!["s.toml", "study.max_loo_error", "(0, 1]", "got 5"],
+        ),
+        Case::study(
+            "pce degree out of range",
+            sampled("lhs", "samples = 40\nsensitivity = \"pce\"\npce_max_degree = 0", amplitude),
+            vec!["s.toml", "study.pce_max_degree", "1 to 30"],
+        ),
+        Case::study(
             "confidence level of one",
             sampled("sobol", "samples = 8\nconf_level = 1.0", amplitude),
             vec!["s.toml", "study.conf_level", "expected a probability in (0, 1)"],

@@ -358,14 +358,21 @@ path = "parachute.reference_diameter_ft"
 range = [10.0, 15.0]
 "#;
 
-/// A study of each sampler, a few hundred point-mass runs (one run for `single`).
-fn design_study(sampler: &str) -> String {
+/// A study of each sampler, a few hundred point-mass runs (one run for `single`), and of the
+/// two sensitivity settings beyond a sampler's own: `sobol-second-order` (Saltelli's N (2d +
+/// 2) design) and `pce` (a polynomial chaos expansion of an LHS design).
+fn design_study(kind: &str) -> String {
+    let (sampler, sensitivity) = match kind {
+        "sobol-second-order" => ("sobol", "second_order = true\n"),
+        "pce" => ("lhs", "sensitivity = \"pce\"\nnum_resamples = 40\n"),
+        other => (other, ""),
+    };
     let head = |extra: &str| {
         format!(
-            "[study]\nname = \"{sampler}\"\nsampler = \"{sampler}\"\nseed = 5\nmetrics = [\"t_end_s\", \"max_err_fps\", \"rms_err_fps\"]\n{extra}\n{CASE}"
+            "[study]\nname = \"{kind}\"\nsampler = \"{sampler}\"\nseed = 5\nmetrics = [\"t_end_s\", \"max_err_fps\", \"rms_err_fps\"]\n{sensitivity}{extra}\n{CASE}"
         )
     };
-    match sampler {
+    match kind {
         "grid" => {
             head("trajectories = true")
                 + r#"
@@ -384,8 +391,9 @@ range = [10.0, 15.0]
 steps = 10
 "#
         }
-        "lhs" | "random" => head("samples = 300") + SAMPLED,
+        "lhs" | "random" | "pce" => head("samples = 300") + SAMPLED,
         "sobol" => head("samples = 64") + SAMPLED,
+        "sobol-second-order" => head("samples = 32") + SAMPLED,
         "morris" => {
             head("samples = 80\nlevels = 4")
                 + r#"
@@ -486,8 +494,11 @@ fn every_way_of_running_gives_the_same_bytes(sampler: &str) {
     let dir = tmp.path();
     run_design(dir, &file, "ref", &["--threads", "2"]);
     let reference = folder_bytes(&dir.join("ref"));
-    if matches!(sampler, "sobol" | "morris") {
+    if matches!(sampler, "sobol" | "morris" | "sobol-second-order" | "pce") {
         assert!(reference.contains_key("sensitivity.parquet"), "{sampler}");
+    }
+    if sampler == "pce" {
+        assert!(reference.contains_key("pce.parquet"), "{reference:?}");
     }
 
     run_design(dir, &file, "one", &["--threads", "1"]);
@@ -565,6 +576,16 @@ fn lhs_runs_the_same_bytes_every_way() {
 #[test]
 fn sobol_runs_the_same_bytes_every_way() {
     every_way_of_running_gives_the_same_bytes("sobol");
+}
+
+#[test]
+fn second_order_sobol_runs_the_same_bytes_every_way() {
+    every_way_of_running_gives_the_same_bytes("sobol-second-order");
+}
+
+#[test]
+fn pce_runs_the_same_bytes_every_way() {
+    every_way_of_running_gives_the_same_bytes("pce");
 }
 
 #[test]

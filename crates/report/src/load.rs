@@ -24,8 +24,12 @@ pub struct Finished {
     pub file: StudyFile,
     /// `runs.parquet` (or the `runs/` dataset), whole.
     pub runs: DataFrame,
-    /// `sensitivity.parquet`, for sobol and morris studies.
+    /// `sensitivity.parquet`, for studies with indices (sobol, morris, `sensitivity = "pce"`).
     pub sensitivity: Option<DataFrame>,
+    /// The warnings `sensitivity.parquet` keeps in its metadata (tables with pairs).
+    pub sensitivity_warnings: Vec<String>,
+    /// `pce.parquet`: a polynomial chaos study's leave-one-out predictions.
+    pub pce: Option<DataFrame>,
     /// `trajectories.parquet` (or the `trajectories/` dataset) when the study kept them.
     pub trajectories_path: Option<PathBuf>,
     /// The trajectories table behind `trajectories_path`.
@@ -83,6 +87,23 @@ impl Finished {
         } else {
             None
         };
+        let sensitivity_warnings = if sensitivity_path.is_file() {
+            let metadata = sweep::output::read_key_value_metadata(&sensitivity_path)
+                .map_err(|e| input(e.chain()))?;
+            match metadata.get(sweep::indices::columns::WARNINGS_KEY) {
+                Some(text) => serde_json::from_str(text)
+                    .map_err(|e| input(format!("{}: {e}", sensitivity_path.display())))?,
+                None => Vec::new(),
+            }
+        } else {
+            Vec::new()
+        };
+        let pce_path = dir.join(sweep::pce_indices::FILE);
+        let pce = if pce_path.is_file() {
+            Some(read_parquet(&pce_path).map_err(|e| input(e.chain()))?)
+        } else {
+            None
+        };
         let trajectories = Table::find(dir, TRAJECTORIES).map_err(|e| input(e.chain()))?;
         Ok(Finished {
             dir: dir.to_path_buf(),
@@ -90,6 +111,8 @@ impl Finished {
             file,
             runs,
             sensitivity,
+            sensitivity_warnings,
+            pce,
             trajectories_path: trajectories.as_ref().map(|t| t.path.clone()),
             trajectories,
         })

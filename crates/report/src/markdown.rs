@@ -361,6 +361,12 @@ pub fn metrics(
         );
         out.push_str(&frame_table(df));
         out.push('\n');
+        for w in &f.sensitivity_warnings {
+            let _ = writeln!(out, "- **Warning**: {w}");
+        }
+        if !f.sensitivity_warnings.is_empty() {
+            out.push('\n');
+        }
     }
     if !failures.is_empty() {
         let _ = writeln!(out, "## Failed runs\n");

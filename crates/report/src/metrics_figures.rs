@@ -1,7 +1,8 @@
 //! Figures of any study from its tables: each metric against each parameter (lines through
-//! the levels of a grid, scatter for sampled designs), bar charts of the Sobol or Morris
-//! indices with their confidence intervals, and, when the study kept trajectories, a few
-//! runs' error and fall rate against altitude.
+//! the levels of a grid, scatter for sampled designs), bar charts of the Sobol, Morris or
+//! polynomial chaos indices with their confidence intervals, the matrix of the second-order
+//! indices, a surrogate's leave-one-out predictions against the simulated values, and, when
+//! the study kept trajectories, a few runs' error and fall rate against altitude.
 //!
 //! Only `runs.parquet` is read whole; trajectories are read for the first few runs only, so
 //! a study of millions of runs reports in seconds. Scatter plots show at most
@@ -13,6 +14,7 @@ use crate::plot::{color, Figure, Legend, Panel, Series};
 use polars::prelude::*;
 use std::collections::BTreeMap;
 use sweep::error::Result;
+use sweep::indices::columns;
 use sweep::study::SamplerKind;
 
 /// Most runs drawn in one scatter plot.
@@ -336,78 +338,147 @@ fn metric_pair(f: &Finished, x_name: &str, y_name: &str) -> Option<Entry> {
     })
 }
 
-/// Bar charts of the sensitivity indices, one per metric.
-fn sensitivity_figures(f: &Finished, sampler: SamplerKind) -> Result<Vec<Entry>> {
+/// A text column of a table, "" where null.
+fn text_column(df: &DataFrame, name: &str) -> Result<Vec<String>> {
+    Ok(df
+        .column(name)?
+        .str()?
+        .iter()
+        .map(|v| v.unwrap_or("").to_string())
+        .collect())
+}
+
+/// A text column that may be absent (None per row then).
+fn optional_text_column(df: &DataFrame, name: &str) -> Result<Vec<Option<String>>> {
+    match df.column(name) {
+        Ok(c) => Ok(c.str()?.iter().map(|v| v.map(str::to_string)).collect()),
+        Err(_) => Ok(vec![None; df.height()]),
+    }
+}
+
+/// A number column, NaN where null.
+fn number_column(df: &DataFrame, name: &str) -> Result<Vec<f64>> {
+    Ok(df
+        .column(name)?
+        .cast(&DataType::Float64)?
+        .f64()?
+        .iter()
+        .map(|v| v.unwrap_or(f64::NAN))
+        .collect())
+}
+
+/// The metrics of an index table, in table order.
+fn metric_order(metrics: &[String]) -> Vec<String> {
+    let mut order: Vec<String> = Vec::new();
+    for m in metrics {
+        if !order.contains(m) {
+            order.push(m.clone());
+        }
+    }
+    order
+}
+
+/// The warnings of the index table that are about `metric`.
+fn warnings_about<'a>(f: &'a Finished, metric: &str) -> Vec<&'a str> {
+    let prefix = format!("{metric}: ");
+    f.sensitivity_warnings
+        .iter()
+        .filter(|w| w.starts_with(&prefix))
+        .map(String::as_str)
+        .collect()
+}
+
+/// The figures of the sensitivity indices, per metric: bars of S1 and ST (or Morris's mu* and
+/// sigma) with their intervals; with pairs, the matrix of S2; for a surrogate, its
+/// leave-one-out predictions against the simulated values.
+fn sensitivity_figures(f: &Finished) -> Result<Vec<Entry>> {
     let Some(df) = &f.sensitivity else {
         return Ok(Vec::new());
     };
-    let text = |name: &str| -> Result<Vec<String>> {
-        Ok(df
-            .column(name)?
-            .str()?
-            .iter()
-            .map(|v| v.unwrap_or("").to_string())
-            .collect())
+    let metrics = text_column(df, columns::METRIC)?;
+    let parameters = text_column(df, columns::PARAMETER)?;
+    let second = optional_text_column(df, columns::PARAMETER_2)?;
+    let sobol = df.column(columns::S1).is_ok();
+    let pce = df.column(columns::METHOD).is_ok();
+    let loo = match df.column(columns::LOO_ERROR) {
+        Ok(_) => number_column(df, columns::LOO_ERROR)?,
+        Err(_) => vec![f64::NAN; df.height()],
     };
-    let number = |name: &str| -> Result<Vec<f64>> {
-        Ok(df
-            .column(name)?
-            .cast(&DataType::Float64)?
-            .f64()?
-            .iter()
-            .map(|v| v.unwrap_or(f64::NAN))
-            .collect())
-    };
-    let metrics = text("metric")?;
-    let parameters = text("parameter")?;
-    let sobol = sampler == SamplerKind::Sobol;
     let (a, a_conf, b, b_conf, names) = if sobol {
         (
-            number("S1")?,
-            number("S1_conf")?,
-            number("ST")?,
-            number("ST_conf")?,
+            number_column(df, columns::S1)?,
+            number_column(df, columns::S1_CONF)?,
+            number_column(df, columns::ST)?,
+            number_column(df, columns::ST_CONF)?,
             ["S1 (first order)", "ST (total)"],
         )
     } else {
-        let sigma = number("sigma")?;
+        let sigma = number_column(df, columns::SIGMA)?;
         let none = vec![f64::NAN; sigma.len()];
         (
-            number("mu_star")?,
-            number("mu_star_conf")?,
+            number_column(df, columns::MU_STAR)?,
+            number_column(df, columns::MU_STAR_CONF)?,
             sigma,
             none,
             ["mu* (mean |elementary effect|)", "sigma (spread)"],
         )
     };
-    let mut order: Vec<String> = Vec::new();
-    for m in &metrics {
-        if !order.contains(m) {
-            order.push(m.clone());
-        }
-    }
+    let pairs = if second.iter().any(Option::is_some) {
+        Some((
+            number_column(df, columns::S2)?,
+            number_column(df, columns::S2_CONF)?,
+        ))
+    } else {
+        None
+    };
+    let level = f.file.study.conf_level;
+    let method = if pce {
+        "Polynomial chaos"
+    } else if sobol {
+        "Sobol"
+    } else {
+        "Morris"
+    };
     let mut out = Vec::new();
-    for m in order {
-        let rows: Vec<usize> = (0..metrics.len()).filter(|&i| metrics[i] == m).collect();
-        let categories: Vec<String> = rows.iter().map(|&i| parameters[i].clone()).collect();
+    for m in metric_order(&metrics) {
+        let rows: Vec<usize> = (0..metrics.len())
+            .filter(|&i| metrics[i] == m && second[i].is_none())
+            .collect();
+        let paths: Vec<&str> = rows.iter().map(|&i| parameters[i].as_str()).collect();
+        let categories = sweep::summary::short_labels(&paths);
         let interval = |v: &[f64], c: &[f64], i: usize| [v[i] - c[i], v[i] + c[i]];
         let first: Vec<(f64, f64)> = rows
             .iter()
             .enumerate()
             .map(|(k, &i)| (k as f64 - 0.2, a[i]))
             .collect();
-        let second: Vec<(f64, f64)> = rows
+        let other: Vec<(f64, f64)> = rows
             .iter()
             .enumerate()
             .map(|(k, &i)| (k as f64 + 0.2, b[i]))
             .collect();
         let first_ci = rows.iter().map(|&i| interval(&a, &a_conf, i)).collect();
-        let second_ci = rows.iter().map(|&i| interval(&b, &b_conf, i)).collect();
-        let level = f.file.study.conf_level;
+        let other_ci = rows.iter().map(|&i| interval(&b, &b_conf, i)).collect();
+        let warnings = warnings_about(f, &m);
+        let fit = rows.first().map(|&i| loo[i]).filter(|v| v.is_finite());
+        let mut caption = format!(
+            "Black bars: {:.0} % bootstrap confidence intervals ({} resamples){}.",
+            100.0 * level,
+            f.file.study.num_resamples,
+            if sobol { "" } else { "; Morris mu* only" }
+        );
+        if let Some(e) = fit {
+            caption += &format!(
+                " From a polynomial chaos expansion whose leave-one-out error is {e:.4} (1 - Q^2); the intervals are those of its coefficients given its terms."
+            );
+        }
+        for w in &warnings {
+            caption += &format!(" **Warning**: {w}");
+        }
         out.push(Entry {
             figure: Figure::single(
                 format!("sensitivity-{}", slug(&m)),
-                format!("{} indices of {m}", if sobol { "Sobol" } else { "Morris" }),
+                format!("{method} indices of {m}"),
                 Panel {
                     x_label: "parameter".into(),
                     y_label: if sobol {
@@ -415,26 +486,204 @@ fn sensitivity_figures(f: &Finished, sampler: SamplerKind) -> Result<Vec<Entry>>
                     } else {
                         format!("elementary effect ({m} per unit of the scaled range)")
                     },
-                    x_categories: categories,
+                    x_categories: categories.clone(),
                     x_range: Some([-0.6, rows.len() as f64 - 0.4]),
                     series: vec![
                         Series::bars(names[0], color(0), 0.18, first, first_ci),
-                        Series::bars(names[1], color(1), 0.18, second, second_ci),
+                        Series::bars(names[1], color(1), 0.18, other, other_ci),
                     ],
                     legend: Legend::UpperRight,
                     ..Panel::default()
                 },
             ),
             report_figure: String::new(),
-            caption: format!(
-                "Black bars: {:.0} % bootstrap confidence intervals ({} resamples){}.",
-                100.0 * level,
-                f.file.study.num_resamples,
-                if sobol { "" } else { "; Morris mu* only" }
-            ),
+            caption,
         });
+        if let Some((s2, s2_conf)) = &pairs {
+            out.extend(interaction_matrix(
+                &m,
+                method,
+                &categories,
+                &paths,
+                (0..metrics.len())
+                    .filter(|&i| metrics[i] == m)
+                    .filter_map(|i| {
+                        Some((
+                            parameters[i].as_str(),
+                            second[i].as_deref()?,
+                            s2[i],
+                            s2_conf[i],
+                        ))
+                    }),
+                level,
+                &warnings,
+            ));
+        }
+        if let Some(pce) = &f.pce {
+            out.extend(loo_scatter(pce, &m, fit, &warnings)?);
+        }
     }
     Ok(out)
+}
+
+/// The matrix of a metric's second-order indices: cell (i, j) holds S2_ij and its interval's
+/// half-width, shaded by S2 (the same value in both triangles; the diagonal is blank).
+fn interaction_matrix<'a>(
+    metric: &str,
+    method: &str,
+    labels: &[String],
+    paths: &[&str],
+    pairs: impl Iterator<Item = (&'a str, &'a str, f64, f64)>,
+    level: f64,
+    warnings: &[&str],
+) -> Option<Entry> {
+    let d = paths.len();
+    let at = |p: &str| paths.iter().position(|q| *q == p);
+    let mut points = Vec::new();
+    let mut values = Vec::new();
+    let mut texts = Vec::new();
+    let mut largest: f64 = 0.0;
+    let mut count = 0;
+    for (p, q, s2, conf) in pairs {
+        let (Some(i), Some(j)) = (at(p), at(q)) else {
+            continue;
+        };
+        count += 1;
+        largest = largest.max(s2.max(0.0));
+        let text = [
+            if s2.is_finite() {
+                format!("{s2:.3}")
+            } else {
+                "-".into()
+            },
+            if conf.is_finite() {
+                format!("\u{b1}{conf:.3}")
+            } else {
+                String::new()
+            },
+        ];
+        // Row i from the top: y = d - 1 - i.
+        for (x, y) in [(j, i), (i, j)] {
+            points.push((x as f64, (d - 1 - y) as f64));
+            values.push(s2);
+            texts.push(text.clone());
+        }
+    }
+    if count == 0 {
+        return None;
+    }
+    // The diagonal (no pair) in grey.
+    for i in 0..d {
+        points.push((i as f64, (d - 1 - i) as f64));
+        values.push(f64::NAN);
+        texts.push([String::new(), String::new()]);
+    }
+    let mut y_labels: Vec<String> = labels.to_vec();
+    y_labels.reverse();
+    let side = (160 + 90 * d as u32).clamp(700, 1500);
+    let mut caption = format!(
+        "S2 of each pair with the half-width of its {:.0} % bootstrap interval; darker is larger (the darkest, {largest:.3}, is the largest S2). A negative S2 is estimation noise around 0.",
+        100.0 * level
+    );
+    for w in warnings {
+        caption += &format!(" **Warning**: {w}");
+    }
+    Some(Entry {
+        figure: Figure {
+            stem: format!("interactions-{}", slug(metric)),
+            title: format!("{method} second-order indices of {metric}"),
+            panels: vec![Panel {
+                x_categories: labels.to_vec(),
+                y_categories: y_labels,
+                series: vec![Series::cells(
+                    "",
+                    color(0),
+                    points,
+                    values,
+                    texts,
+                    largest.max(0.01),
+                )],
+                legend: Legend::Hidden,
+                ..Panel::default()
+            }],
+            grid: (1, 1),
+            size_px: (side + 200, side),
+        },
+        report_figure: String::new(),
+        caption,
+    })
+}
+
+/// A surrogate's leave-one-out predictions of `metric` against the simulated values
+/// (`pce.parquet`), with the line of perfect prediction.
+fn loo_scatter(
+    pce: &DataFrame,
+    metric: &str,
+    loo_error: Option<f64>,
+    warnings: &[&str],
+) -> Result<Option<Entry>> {
+    let loo_name = format!("{}{metric}", sweep::pce_indices::LOO_PREFIX);
+    if pce.column(metric).is_err() || pce.column(&loo_name).is_err() {
+        return Ok(None);
+    }
+    let simulated = number_column(pce, metric)?;
+    let predicted = number_column(pce, &loo_name)?;
+    let runs: Vec<usize> = (0..simulated.len())
+        .filter(|&i| simulated[i].is_finite() && predicted[i].is_finite())
+        .collect();
+    if runs.is_empty() {
+        return Ok(None);
+    }
+    let stride = runs.len().div_ceil(MAX_SCATTER_POINTS).max(1);
+    let shown: Vec<(f64, f64)> = runs
+        .iter()
+        .step_by(stride)
+        .map(|&i| (simulated[i], predicted[i]))
+        .collect();
+    let lo = runs
+        .iter()
+        .map(|&i| simulated[i].min(predicted[i]))
+        .fold(f64::INFINITY, f64::min);
+    let hi = runs
+        .iter()
+        .map(|&i| simulated[i].max(predicted[i]))
+        .fold(f64::NEG_INFINITY, f64::max);
+    let mut caption = format!(
+        "Each run's value predicted by the expansion fitted without it (leave-one-out), against the simulated value; {} runs{}.",
+        runs.len(),
+        loo_error.map_or(String::new(), |e| format!(
+            ", leave-one-out error {e:.4} (Q^2 = {:.4})",
+            1.0 - e
+        ))
+    );
+    if stride > 1 {
+        caption += &format!(" One run in {stride} is drawn.");
+    }
+    for w in warnings {
+        caption += &format!(" **Warning**: {w}");
+    }
+    Ok(Some(Entry {
+        figure: Figure::single(
+            format!("pce-{}", slug(metric)),
+            format!("Polynomial chaos of {metric}: leave-one-out predicted vs simulated"),
+            Panel {
+                x_label: format!("simulated {metric}"),
+                y_label: format!("predicted {metric} (leave-one-out)"),
+                series: vec![
+                    Series::points("runs", color(0), shown).faint(if runs.len() > 500 {
+                        0.4
+                    } else {
+                        0.8
+                    }),
+                    Series::dashed("perfect prediction", color(7), vec![(lo, lo), (hi, hi)]),
+                ],
+                legend: Legend::UpperLeft,
+                ..Panel::default()
+            },
+        ),
+        report_figure: String::new(),
+        caption,
+    }))
 }
 
 /// Error and fall rate against altitude for the first few runs that kept a trajectory.
@@ -514,9 +763,7 @@ pub fn figures(f: &Finished, ok_ids: &[u64]) -> Result<Vec<Entry>> {
     for [x, y] in &f.file.study.report_pairs {
         out.extend(metric_pair(f, x, y));
     }
-    if let Some(s @ (SamplerKind::Sobol | SamplerKind::Morris)) = sampler {
-        out.extend(sensitivity_figures(f, s)?);
-    }
+    out.extend(sensitivity_figures(f)?);
     out.extend(trajectory_figure(f, ok_ids)?);
     Ok(out)
 }

@@ -12,6 +12,7 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::{Path, PathBuf};
 use sweep::error::{Error, Result};
 
@@ -53,6 +54,16 @@ pub enum Kind {
     Intervals {
         /// Interval per point.
         errors: Vec<[f64; 2]>,
+    },
+    /// A matrix: a unit square centred on each point, shaded from white (0 or less) to the
+    /// series' colour (`scale` or more) by its value, with up to two lines of text.
+    Cells {
+        /// The value that sets each cell's shade (NaN: a grey cell).
+        values: Vec<f64>,
+        /// Text per cell (empty strings: none).
+        texts: Vec<[String; 2]>,
+        /// The value drawn in the full colour.
+        scale: f64,
     },
 }
 
@@ -118,6 +129,23 @@ impl Series {
         Series::new(label, Kind::Intervals { errors }, color, points)
     }
 
+    /// Matrix cells (see [`Kind::Cells`]).
+    pub fn cells(
+        label: impl Into<String>,
+        color: RGBColor,
+        points: Vec<(f64, f64)>,
+        values: Vec<f64>,
+        texts: Vec<[String; 2]>,
+        scale: f64,
+    ) -> Self {
+        let kind = Kind::Cells {
+            values,
+            texts,
+            scale,
+        };
+        Series::new(label, kind, color, points)
+    }
+
     /// The same series drawn with `opacity`.
     pub fn faint(mut self, opacity: f64) -> Self {
         self.opacity = opacity.clamp(0.05, 1.0);
@@ -158,6 +186,8 @@ pub struct Panel {
     pub log_y: bool,
     /// Names of x = 0, 1, 2, ... for a categorical x axis (empty: numeric).
     pub x_categories: Vec<String>,
+    /// Names of y = 0, 1, 2, ... for a categorical y axis (empty: numeric).
+    pub y_categories: Vec<String>,
     /// What is drawn, in order.
     pub series: Vec<Series>,
     /// Legend position.
@@ -253,11 +283,16 @@ fn extent(panel: &Panel) -> ([f64; 2], [f64; 2]) {
             }
             let half = match &s.kind {
                 Kind::Bars { half_width, .. } => *half_width,
+                Kind::Cells { .. } => 0.5,
                 _ => 0.0,
             };
             x[0] = x[0].min(px - half);
             x[1] = x[1].max(px + half);
             take_y(py, &mut y);
+            if let Kind::Cells { .. } = s.kind {
+                take_y(py - 0.5, &mut y);
+                take_y(py + 0.5, &mut y);
+            }
             match &s.kind {
                 Kind::Bars { errors, .. } => {
                     if !panel.log_y {
@@ -330,6 +365,7 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) 
     });
     let [y0, y1] = match panel.y_range {
         Some(r) => r,
+        None if !panel.y_categories.is_empty() => [-0.5, panel.y_categories.len() as f64 - 0.5],
         None => {
             let mut r = padded(data_y, panel.log_y);
             if !panel.log_y && data_y[0] >= 0.0 && data_y[0] <= 0.1 * (data_y[1] - data_y[0]) {
@@ -339,11 +375,21 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) 
             r
         }
     };
+    // Category labels that do not fit side by side are written upright (rotated), and the
+    // label areas grow to hold the longest (about 8 px a character at 14 px).
+    let longest = |names: &[String]| names.iter().map(|n| n.chars().count()).max().unwrap_or(0);
+    let rotate = rotated_x_labels(area, panel);
+    let x_room = 56.max(if rotate {
+        24 + 8 * longest(&panel.x_categories) as u32
+    } else {
+        0
+    });
+    let y_room = 78.max(24 + 8 * longest(&panel.y_categories) as u32);
     let mut builder = ChartBuilder::on(area);
     builder
         .margin(14)
-        .x_label_area_size(56)
-        .y_label_area_size(78);
+        .x_label_area_size(x_room)
+        .y_label_area_size(y_room);
     if !panel.title.is_empty() {
         builder.caption(&panel.title, ("sans-serif", 19).into_font());
     }
@@ -351,16 +397,45 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) 
         let chart = builder
             .build_cartesian_2d(x0..x1, (y0..y1).log_scale())
             .map_err(e)?;
-        fill_chart(chart, panel)
+        fill_chart(chart, panel, rotate)
     } else {
         let chart = builder.build_cartesian_2d(x0..x1, y0..y1).map_err(e)?;
-        fill_chart(chart, panel)
+        fill_chart(chart, panel, rotate)
     }
+}
+
+/// Whether a panel's x categories are too long to stand side by side in `area`.
+fn rotated_x_labels<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) -> bool {
+    let width = area.dim_in_pixel().0 as usize;
+    let text: usize = panel
+        .x_categories
+        .iter()
+        .map(|c| 8 * c.chars().count() + 12)
+        .sum();
+    !panel.x_categories.is_empty() && text > width.saturating_sub(120)
+}
+
+/// The name of category `i` at axis value `v` (empty between categories).
+fn category(categories: &[String], v: f64) -> String {
+    let i = v.round();
+    if (v - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < categories.len() {
+        categories[i as usize].clone()
+    } else {
+        String::new()
+    }
+}
+
+/// White blended toward `color` by `t` in [0, 1].
+fn shade(color: RGBColor, t: f64) -> RGBColor {
+    let t = t.clamp(0.0, 1.0);
+    let mix = |c: u8| (255.0 + (f64::from(c) - 255.0) * t).round() as u8;
+    RGBColor(mix(color.0), mix(color.1), mix(color.2))
 }
 
 fn fill_chart<'a, DB, Y>(
     mut chart: ChartContext<'a, DB, Cartesian2d<RangedCoordf64, Y>>,
     panel: &Panel,
+    rotate: bool,
 ) -> DrawResult
 where
     DB: DrawingBackend + 'a,
@@ -372,16 +447,15 @@ where
         if categories.is_empty() {
             tick(*x)
         } else {
-            let i = x.round();
-            if (x - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < categories.len() {
-                categories[i as usize].clone()
-            } else {
-                String::new()
-            }
+            category(categories, *x)
         }
     };
     let log_y = panel.log_y;
+    let y_categories = &panel.y_categories;
     let y_format = |y: &f64| {
+        if !y_categories.is_empty() {
+            return category(y_categories, *y);
+        }
         // A log axis gets ticks at 1..9 x 10^k; only 1, 2 and 5 are labelled.
         if log_y {
             let lead = y / 10f64.powf(y.log10().floor());
@@ -405,6 +479,15 @@ where
         }
         if !categories.is_empty() {
             mesh.x_labels(categories.len().max(2) * 4 + 1);
+        }
+        if !y_categories.is_empty() {
+            mesh.y_labels(y_categories.len().max(2) * 4 + 1);
+        }
+        let upright = ("sans-serif", 14)
+            .into_font()
+            .transform(FontTransform::Rotate90);
+        if rotate {
+            mesh.x_label_style(upright);
         }
         mesh.draw().map_err(e)?;
     }
@@ -501,6 +584,47 @@ where
                         .legend(move |(x, y)| Circle::new((x + 12, y), 4, fill));
                 }
                 draw_intervals(&mut chart, &s.points, errors, style.stroke_width(2))?;
+            }
+            Kind::Cells {
+                values,
+                texts,
+                scale,
+            } => {
+                let mut cells = Vec::new();
+                for (&(x, y), &v) in s.points.iter().zip(values) {
+                    let fill = if v.is_finite() {
+                        shade(s.color, v / scale.max(f64::MIN_POSITIVE))
+                    } else {
+                        RGBColor(225, 225, 225)
+                    };
+                    cells.push(Rectangle::new(
+                        [(x - 0.5, y - 0.5), (x + 0.5, y + 0.5)],
+                        fill.filled(),
+                    ));
+                    cells.push(Rectangle::new(
+                        [(x - 0.5, y - 0.5), (x + 0.5, y + 0.5)],
+                        WHITE.stroke_width(2),
+                    ));
+                }
+                chart.draw_series(cells).map_err(e)?;
+                let mut labels = Vec::new();
+                for ((&(x, y), &v), [first, second]) in s.points.iter().zip(values).zip(texts) {
+                    let dark = v.is_finite() && v / scale.max(f64::MIN_POSITIVE) > 0.55;
+                    let color: &RGBColor = if dark { &WHITE } else { &BLACK };
+                    let style = TextStyle::from(("sans-serif", 14).into_font())
+                        .color(color)
+                        .pos(Pos::new(HPos::Center, VPos::Center));
+                    let small = TextStyle::from(("sans-serif", 11).into_font())
+                        .color(color)
+                        .pos(Pos::new(HPos::Center, VPos::Center));
+                    if second.is_empty() {
+                        labels.push(Text::new(first.clone(), (x, y), style));
+                    } else {
+                        labels.push(Text::new(first.clone(), (x, y + 0.13), style));
+                        labels.push(Text::new(second.clone(), (x, y - 0.17), small));
+                    }
+                }
+                chart.draw_series(labels).map_err(e)?;
             }
         }
     }

@@ -944,7 +944,7 @@ fn index_lines(table: &IndexTable) -> Vec<String> {
 }
 
 /// The shortest unique tails of dotted paths (`release.spin_rate_rad_s` -> `spin_rate_rad_s`).
-fn short_labels(paths: &[&str]) -> Vec<String> {
+pub fn short_labels(paths: &[&str]) -> Vec<String> {
     let tail = |p: &str, n: usize| -> String {
         let parts: Vec<&str> = p.split('.').collect();
         parts[parts.len().saturating_sub(n)..].join(".")
