@@ -32,7 +32,7 @@
 use crate::lars::{lars_path, PathLimits};
 use crate::multi_index::{hyperbolic_set, support, MultiIndex};
 use crate::polynomials::Family;
-use crate::regression::{least_squares, weighted_least_squares};
+use crate::regression::{least_squares, WeightedLeastSquares};
 use crate::validation::PredictionError;
 use nalgebra::DMatrix;
 use thiserror::Error;
@@ -90,6 +90,11 @@ pub struct ChaosSettings {
 pub const DEFAULT_MAX_DEGREE: usize = 20;
 /// The default limit of candidates per degree.
 pub const DEFAULT_MAX_CANDIDATES: usize = 3_000;
+/// Steps of a LAR path without a smaller corrected LOO error before it stops (fewer for small
+/// designs: a tenth of the runs, at least 10). The error's minimum is broad, so a longer
+/// path only costs time: each step is a product of the runs x candidates matrix.
+pub const PATH_PATIENCE: usize = 30;
+
 /// Most elements (runs x candidates) of one design matrix: 160 MB.
 pub const MAX_MATRIX_ELEMENTS: usize = 20_000_000;
 
@@ -190,7 +195,7 @@ impl ChaosSettings {
                 y,
                 PathLimits {
                     max_terms: n,
-                    patience: 10.max(n / 10),
+                    patience: PATH_PATIENCE.min(10.max(n / 10)),
                 },
             );
             let (steps, error) = path.best();
@@ -393,12 +398,12 @@ impl ChaosExpansion {
     /// is singular is skipped).
     pub fn bootstrap(&self, xi: &[Vec<f64>], y: &[f64], resamples: &[Vec<f64>]) -> IndexSpread {
         let d = self.families.len();
-        let basis = design_matrix(&self.families, &self.terms, xi);
+        let fits = WeightedLeastSquares::new(&design_matrix(&self.families, &self.terms, xi), y);
         let mut first = vec![Vec::new(); d];
         let mut total = vec![Vec::new(); d];
         let mut pairs = vec![Vec::new(); d * d.saturating_sub(1) / 2];
         for weights in resamples {
-            let Some(c) = weighted_least_squares(&basis, y, weights) else {
+            let Some(c) = fits.solve(weights) else {
                 continue;
             };
             let c: Vec<f64> = c.iter().copied().collect();

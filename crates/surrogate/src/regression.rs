@@ -96,23 +96,48 @@ pub fn weighted_least_squares(
     y: &[f64],
     weights: &[f64],
 ) -> Option<DVector<f64>> {
-    let (n, p) = basis.shape();
-    if p == 0 || weights.len() != n || y.len() != n {
-        return None;
+    WeightedLeastSquares::new(basis, y).solve(weights)
+}
+
+/// Weighted least-squares fits of one basis and one output under many weightings (a
+/// bootstrap), sharing the transposed basis. The weighted Gram matrix Psi^T W Psi is one
+/// matrix product, so nalgebra hands it to `matrixmultiply`'s blocked kernel.
+#[derive(Debug, Clone)]
+pub struct WeightedLeastSquares {
+    basis: DMatrix<f64>,
+    transposed: DMatrix<f64>,
+    y: DVector<f64>,
+}
+
+impl WeightedLeastSquares {
+    /// The fits of `y` on `basis` (runs x terms).
+    pub fn new(basis: &DMatrix<f64>, y: &[f64]) -> Self {
+        WeightedLeastSquares {
+            basis: basis.clone(),
+            transposed: basis.transpose(),
+            y: DVector::from_column_slice(y),
+        }
     }
-    let mut weighted = basis.clone();
-    for (i, &w) in weights.iter().enumerate() {
-        weighted.row_mut(i).scale_mut(w);
+
+    /// The coefficients under `weights` (one per run); `None` when the weighted Gram matrix
+    /// is not positive definite or the shapes do not match.
+    pub fn solve(&self, weights: &[f64]) -> Option<DVector<f64>> {
+        let (n, p) = self.basis.shape();
+        if p == 0 || weights.len() != n || self.y.len() != n {
+            return None;
+        }
+        let mut weighted = self.transposed.clone();
+        for (i, &w) in weights.iter().enumerate() {
+            weighted.column_mut(i).scale_mut(w);
+        }
+        let gram = &weighted * &self.basis;
+        let rhs = &weighted * &self.y;
+        let coefficients = gram.cholesky()?.solve(&rhs);
+        coefficients
+            .iter()
+            .all(|c| c.is_finite())
+            .then_some(coefficients)
     }
-    let gram = basis.tr_mul(&weighted);
-    let wy = DVector::from_iterator(n, y.iter().zip(weights).map(|(v, w)| v * w));
-    let rhs = basis.tr_mul(&wy);
-    let cholesky = gram.cholesky()?;
-    let coefficients = cholesky.solve(&rhs);
-    coefficients
-        .iter()
-        .all(|c| c.is_finite())
-        .then_some(coefficients)
 }
 
 #[cfg(test)]

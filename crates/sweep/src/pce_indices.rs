@@ -217,8 +217,13 @@ fn fit_metric(
     let indices = expansion.indices();
     let loo_error = expansion.loo_error();
     if !(loo_error <= limit) {
+        let band = |index: f64| {
+            let (root, error) = (index.sqrt(), loo_error.sqrt());
+            ((root - error).max(0.0).powi(2), (root + error).powi(2))
+        };
+        let (low, high) = band(0.1);
         warnings.push(format!(
-            "{name}: the expansion's leave-one-out error is {loo_error:.3}, above max_loo_error = {limit}: on runs left out of the fit it misses {:.0} % of the metric's variance, so its indices are unreliable (a jumpy or discontinuous metric, or too few runs: compare with a sobol study, or add runs)",
+            "{name}: the expansion's leave-one-out error is {loo_error:.3}, above max_loo_error = {limit}: it misses {:.1} % of the metric's variance on runs it was not fitted on, so its indices are rough (an index of 0.1 may be anywhere from {low:.3} to {high:.3}); a jumpy or discontinuous metric, or too few runs: compare with a sobol study, or add runs",
             100.0 * loo_error.min(1.0)
         ));
     }

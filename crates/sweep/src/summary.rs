@@ -897,7 +897,7 @@ fn index_lines(table: &IndexTable) -> Vec<String> {
     }
     if let Some(loo) = table.columns.iter().position(|c| c == columns::LOO_ERROR) {
         out.push(
-            "leave-one-out error of each metric's expansion (1 - Q^2: the share of its variance missed on runs left out):"
+            "leave-one-out error e of each metric's expansion (1 - Q^2: the share of its variance missed on runs left out); beyond its interval, an index S may be anywhere in (sqrt(S) +- sqrt(e))^2:"
                 .to_string(),
         );
         let mut seen: Vec<&str> = Vec::new();

@@ -10,9 +10,11 @@ use sim_core::InputError;
 use std::path::Path;
 
 /// The leave-one-out error above which a surrogate's indices are flagged (`max_loo_error`'s
-/// default): more than 5 % of the metric's variance not predicted on runs left out of the
-/// fit. UQLab's and OpenTURNS' examples call an expansion accurate below 1e-2.
-pub const DEFAULT_MAX_LOO_ERROR: f64 = 0.05;
+/// default): more than 1 % of the metric's variance not predicted on runs left out of the
+/// fit (UQLab's and OpenTURNS' examples call an expansion accurate below 1e-2). The variance
+/// an expansion misses, a share e, can move an index S to anywhere in (sqrt(S) +- sqrt(e))^2
+/// (docs/sensitivity.md): at e = 0.01, an S of 0.1 lies in [0.047, 0.17].
+pub const DEFAULT_MAX_LOO_ERROR: f64 = 0.01;
 
 /// Most polynomial degree `pce_max_degree` may ask for.
 pub const MAX_PCE_DEGREE: usize = 30;
