@@ -446,6 +446,14 @@ fn sensitivity_figures(f: &Finished) -> Result<Vec<Entry>> {
             .collect();
         let paths: Vec<&str> = rows.iter().map(|&i| parameters[i].as_str()).collect();
         let categories = sweep::summary::short_labels(&paths);
+        // Names too long to stand side by side are numbered, the numbers listed in the caption.
+        let numbered = !crate::plot::categories_fit(&categories, 1000);
+        let key: String = categories
+            .iter()
+            .enumerate()
+            .map(|(k, c)| format!("{} = {c}", k + 1))
+            .collect::<Vec<_>>()
+            .join(", ");
         let interval = |v: &[f64], c: &[f64], i: usize| [v[i] - c[i], v[i] + c[i]];
         let first: Vec<(f64, f64)> = rows
             .iter()
@@ -472,21 +480,33 @@ fn sensitivity_figures(f: &Finished) -> Result<Vec<Entry>> {
                 " From a polynomial chaos expansion whose leave-one-out error is {e:.4} (1 - Q^2); the intervals are those of its coefficients given its terms."
             );
         }
+        if numbered {
+            caption += &format!(" Parameters: {key}.");
+        }
         for w in &warnings {
             caption += &format!(" **Warning**: {w}");
         }
+        let x_categories = if numbered {
+            (1..=categories.len()).map(|k| k.to_string()).collect()
+        } else {
+            categories.clone()
+        };
         out.push(Entry {
             figure: Figure::single(
                 format!("sensitivity-{}", slug(&m)),
                 format!("{method} indices of {m}"),
                 Panel {
-                    x_label: "parameter".into(),
+                    x_label: if numbered {
+                        "parameter (numbered in the caption)".into()
+                    } else {
+                        "parameter".into()
+                    },
                     y_label: if sobol {
                         "index (fraction of the variance)".into()
                     } else {
                         format!("elementary effect ({m} per unit of the scaled range)")
                     },
-                    x_categories: categories.clone(),
+                    x_categories,
                     x_range: Some([-0.6, rows.len() as f64 - 0.4]),
                     series: vec![
                         Series::bars(names[0], color(0), 0.18, first, first_ci),
@@ -578,7 +598,12 @@ fn interaction_matrix<'a>(
         values.push(f64::NAN);
         texts.push([String::new(), String::new()]);
     }
-    let mut y_labels: Vec<String> = labels.to_vec();
+    // Rows are named in full ("1 cm_scale"), columns by their number.
+    let mut y_labels: Vec<String> = labels
+        .iter()
+        .enumerate()
+        .map(|(k, l)| format!("{} {l}", k + 1))
+        .collect();
     y_labels.reverse();
     let side = (160 + 90 * d as u32).clamp(700, 1500);
     let mut caption = format!(
@@ -593,7 +618,7 @@ fn interaction_matrix<'a>(
             stem: format!("interactions-{}", slug(metric)),
             title: format!("{method} second-order indices of {metric}"),
             panels: vec![Panel {
-                x_categories: labels.to_vec(),
+                x_categories: (1..=d).map(|k| k.to_string()).collect(),
                 y_categories: y_labels,
                 series: vec![Series::cells(
                     "",

@@ -375,20 +375,13 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) 
             r
         }
     };
-    // Category labels that do not fit side by side are written upright (rotated), and the
-    // label areas grow to hold the longest (about 8 px a character at 14 px).
+    // The y label area grows to hold the longest category (about 8 px a character at 14 px).
     let longest = |names: &[String]| names.iter().map(|n| n.chars().count()).max().unwrap_or(0);
-    let rotate = rotated_x_labels(area, panel);
-    let x_room = 56.max(if rotate {
-        24 + 8 * longest(&panel.x_categories) as u32
-    } else {
-        0
-    });
     let y_room = 78.max(24 + 8 * longest(&panel.y_categories) as u32);
     let mut builder = ChartBuilder::on(area);
     builder
         .margin(14)
-        .x_label_area_size(x_room)
+        .x_label_area_size(56)
         .y_label_area_size(y_room);
     if !panel.title.is_empty() {
         builder.caption(&panel.title, ("sans-serif", 19).into_font());
@@ -397,22 +390,18 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) 
         let chart = builder
             .build_cartesian_2d(x0..x1, (y0..y1).log_scale())
             .map_err(e)?;
-        fill_chart(chart, panel, rotate)
+        fill_chart(chart, panel)
     } else {
         let chart = builder.build_cartesian_2d(x0..x1, y0..y1).map_err(e)?;
-        fill_chart(chart, panel, rotate)
+        fill_chart(chart, panel)
     }
 }
 
-/// Whether a panel's x categories are too long to stand side by side in `area`.
-fn rotated_x_labels<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) -> bool {
-    let width = area.dim_in_pixel().0 as usize;
-    let text: usize = panel
-        .x_categories
-        .iter()
-        .map(|c| 8 * c.chars().count() + 12)
-        .sum();
-    !panel.x_categories.is_empty() && text > width.saturating_sub(120)
+/// Whether category names fit side by side along an axis `width_px` wide (about 8 px a
+/// character at the tick labels' 14 px, and a gap).
+pub fn categories_fit(categories: &[String], width_px: u32) -> bool {
+    let text: usize = categories.iter().map(|c| 8 * c.chars().count() + 12).sum();
+    text <= (width_px as usize).saturating_sub(200)
 }
 
 /// The name of category `i` at axis value `v` (empty between categories).
@@ -435,7 +424,6 @@ fn shade(color: RGBColor, t: f64) -> RGBColor {
 fn fill_chart<'a, DB, Y>(
     mut chart: ChartContext<'a, DB, Cartesian2d<RangedCoordf64, Y>>,
     panel: &Panel,
-    rotate: bool,
 ) -> DrawResult
 where
     DB: DrawingBackend + 'a,
@@ -482,12 +470,6 @@ where
         }
         if !y_categories.is_empty() {
             mesh.y_labels(y_categories.len().max(2) * 4 + 1);
-        }
-        let upright = ("sans-serif", 14)
-            .into_font()
-            .transform(FontTransform::Rotate90);
-        if rotate {
-            mesh.x_label_style(upright);
         }
         mesh.draw().map_err(e)?;
     }
