@@ -5,7 +5,7 @@
 
 mod common;
 use common::*;
-use design::sensitivity::{morris_indices, sobol_indices};
+use design::sensitivity::{morris_indices, sobol_indices, sobol_indices_second_order};
 use polars::prelude::*;
 use std::path::Path;
 use sweep::plan::Plan;
@@ -127,6 +127,105 @@ fn coning_sobol_indices_equal_the_in_memory_estimator() {
 #[test]
 fn coning_morris_indices_equal_the_in_memory_estimator() {
     check_shipped("coning-morris.toml");
+}
+
+/// A second-order Saltelli study (N (2d + 2) Ishigami runs): its sensitivity.parquet has the
+/// parameter rows, then the pair rows, and every S1, ST and S2 equals the in-memory estimator's
+/// to the bit; its pair rows have null S1 to ST_conf and its parameter rows null S2.
+#[test]
+fn second_order_indices_equal_the_in_memory_estimator() {
+    let tmp = tempfile::tempdir().unwrap();
+    let text = format!(
+        "[study]\nname = \"s2\"\nsampler = \"sobol\"\nsamples = 256\nseed = 3\nsecond_order = true\n\n{}",
+        ishigami_case!()
+    );
+    write(&tmp.path().join("s2.toml"), &text);
+    let o = sweep(tmp.path(), &["s2.toml", "--out", "out", "--quiet"]);
+    assert_eq!(o.status.code(), Some(0), "{}", describe(&o));
+    let runs = read(&tmp.path().join("out/runs.parquet"));
+    let table = read(&tmp.path().join("out/sensitivity.parquet"));
+    let names: Vec<String> = table
+        .get_column_names()
+        .iter()
+        .map(|c| c.to_string())
+        .collect();
+    assert_eq!(
+        names,
+        ["metric", "parameter", "parameter_2", "S1", "S1_conf", "ST", "ST_conf", "S2", "S2_conf"]
+    );
+    assert_eq!(table.height(), 3 + 3);
+    let reference = sobol_indices_second_order(&outputs(&runs, "y"), 3, 0.95, 100, 1).unwrap();
+    let [s1, st, s2] = ["S1", "ST", "S2"].map(|n| {
+        table
+            .column(n)
+            .unwrap()
+            .f64()
+            .unwrap()
+            .iter()
+            .collect::<Vec<_>>()
+    });
+    let second: Vec<Option<&str>> = table.column("parameter_2").unwrap().str().unwrap().iter().collect();
+    for (i, index) in reference.first.iter().enumerate() {
+        assert_eq!(s1[i].map(f64::to_bits), Some(index.s1.to_bits()));
+        assert_eq!(st[i].map(f64::to_bits), Some(index.st.to_bits()));
+        assert_eq!((s2[i], second[i]), (None, None));
+    }
+    for (k, pair) in reference.pairs.iter().enumerate() {
+        let row = 3 + k;
+        assert_eq!(s2[row].map(f64::to_bits), Some(pair.s2.to_bits()), "{pair:?}");
+        assert_eq!(s1[row], None);
+        assert_eq!(second[row], Some(["x2", "x3", "x3"][k]));
+    }
+}
+
+/// The shipped polynomial chaos study: S1, ST within 0.01 of Ishigami's analytic values and
+/// S13 within 0.02 (the goal of docs/performance.md), its columns, its LOO error, and the
+/// leave-one-out table beside it.
+#[test]
+fn ishigami_pce_study_meets_the_analytic_indices() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = run_shipped(tmp.path(), "ishigami-pce.toml", "out");
+    let table = read(&dir.join("sensitivity.parquet"));
+    let names: Vec<String> = table
+        .get_column_names()
+        .iter()
+        .map(|c| c.to_string())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "metric", "parameter", "parameter_2", "S1", "S1_conf", "ST", "ST_conf", "S2", "S2_conf",
+            "method", "loo_error"
+        ]
+    );
+    let [s1, st, s2] = ["S1", "ST", "S2"].map(|n| {
+        table
+            .column(n)
+            .unwrap()
+            .f64()
+            .unwrap()
+            .iter()
+            .collect::<Vec<_>>()
+    });
+    let exact = design::ishigami::analytic_indices(7.0, 0.1);
+    for (i, (a1, at)) in exact.iter().enumerate() {
+        assert!((s1[i].unwrap() - a1).abs() < 0.01, "S1_{} {:?}", i + 1, s1[i]);
+        assert!((st[i].unwrap() - at).abs() < 0.01, "ST_{} {:?}", i + 1, st[i]);
+    }
+    let s13 = exact[2].1 - exact[2].0;
+    assert!((s2[4].unwrap() - s13).abs() < 0.02, "S13 {:?}", s2[4]);
+    assert!(column_f64(&table, "loo_error").iter().all(|e| *e < 1e-3));
+    let loo = read(&dir.join("pce.parquet"));
+    assert_eq!(loo.height(), 200);
+    let predicted = column_f64(&loo, "loo_y");
+    let simulated = column_f64(&loo, "y");
+    assert_eq!(predicted.len(), 200);
+    let worst = predicted
+        .iter()
+        .zip(&simulated)
+        .map(|(p, s)| (p - s).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 0.1, "{worst}");
 }
 
 /// The shipped Ishigami study's intervals hold the analytic indices (as the in-memory
