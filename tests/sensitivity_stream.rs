@@ -151,7 +151,17 @@ fn second_order_indices_equal_the_in_memory_estimator() {
         .collect();
     assert_eq!(
         names,
-        ["metric", "parameter", "parameter_2", "S1", "S1_conf", "ST", "ST_conf", "S2", "S2_conf"]
+        [
+            "metric",
+            "parameter",
+            "parameter_2",
+            "S1",
+            "S1_conf",
+            "ST",
+            "ST_conf",
+            "S2",
+            "S2_conf"
+        ]
     );
     assert_eq!(table.height(), 3 + 3);
     let reference = sobol_indices_second_order(&outputs(&runs, "y"), 3, 0.95, 100, 1).unwrap();
@@ -164,7 +174,13 @@ fn second_order_indices_equal_the_in_memory_estimator() {
             .iter()
             .collect::<Vec<_>>()
     });
-    let second: Vec<Option<&str>> = table.column("parameter_2").unwrap().str().unwrap().iter().collect();
+    let second: Vec<Option<&str>> = table
+        .column("parameter_2")
+        .unwrap()
+        .str()
+        .unwrap()
+        .iter()
+        .collect();
     for (i, index) in reference.first.iter().enumerate() {
         assert_eq!(s1[i].map(f64::to_bits), Some(index.s1.to_bits()));
         assert_eq!(st[i].map(f64::to_bits), Some(index.st.to_bits()));
@@ -172,7 +188,11 @@ fn second_order_indices_equal_the_in_memory_estimator() {
     }
     for (k, pair) in reference.pairs.iter().enumerate() {
         let row = 3 + k;
-        assert_eq!(s2[row].map(f64::to_bits), Some(pair.s2.to_bits()), "{pair:?}");
+        assert_eq!(
+            s2[row].map(f64::to_bits),
+            Some(pair.s2.to_bits()),
+            "{pair:?}"
+        );
         assert_eq!(s1[row], None);
         assert_eq!(second[row], Some(["x2", "x3", "x3"][k]));
     }
@@ -194,8 +214,17 @@ fn ishigami_pce_study_meets_the_analytic_indices() {
     assert_eq!(
         names,
         [
-            "metric", "parameter", "parameter_2", "S1", "S1_conf", "ST", "ST_conf", "S2", "S2_conf",
-            "method", "loo_error"
+            "metric",
+            "parameter",
+            "parameter_2",
+            "S1",
+            "S1_conf",
+            "ST",
+            "ST_conf",
+            "S2",
+            "S2_conf",
+            "method",
+            "loo_error"
         ]
     );
     let [s1, st, s2] = ["S1", "ST", "S2"].map(|n| {
@@ -209,8 +238,18 @@ fn ishigami_pce_study_meets_the_analytic_indices() {
     });
     let exact = design::ishigami::analytic_indices(7.0, 0.1);
     for (i, (a1, at)) in exact.iter().enumerate() {
-        assert!((s1[i].unwrap() - a1).abs() < 0.01, "S1_{} {:?}", i + 1, s1[i]);
-        assert!((st[i].unwrap() - at).abs() < 0.01, "ST_{} {:?}", i + 1, st[i]);
+        assert!(
+            (s1[i].unwrap() - a1).abs() < 0.01,
+            "S1_{} {:?}",
+            i + 1,
+            s1[i]
+        );
+        assert!(
+            (st[i].unwrap() - at).abs() < 0.01,
+            "ST_{} {:?}",
+            i + 1,
+            st[i]
+        );
     }
     let s13 = exact[2].1 - exact[2].0;
     assert!((s2[4].unwrap() - s13).abs() < 0.02, "S13 {:?}", s2[4]);

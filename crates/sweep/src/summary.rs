@@ -913,7 +913,7 @@ fn index_lines(table: &IndexTable) -> Vec<String> {
             out.push(format!(
                 "  {:wm$}  {:>12}{}",
                 r.metric,
-                r.values[loo].map_or("-".into(), |x| format!("{x:.5}")),
+                r.values[loo].map_or("-".into(), significant),
                 if flagged {
                     "  (see the warning below)"
                 } else {
