@@ -216,7 +216,8 @@ fn fit_metric(
     let spread = expansion.bootstrap(&xi_d, &y_d, &resamples);
     let indices = expansion.indices();
     let loo_error = expansion.loo_error();
-    if !(loo_error <= limit) {
+    // A NaN error (no variance to explain) is flagged too.
+    if loo_error.is_nan() || loo_error > limit {
         let band = |index: f64| {
             let (root, error) = (index.sqrt(), loo_error.sqrt());
             ((root - error).max(0.0).powi(2), (root + error).powi(2))
