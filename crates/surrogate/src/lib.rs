@@ -7,14 +7,27 @@
 //! where that error is large. Models follow the shape config -> fit(data) -> fitted model, so a
 //! model that was never fitted cannot be asked anything. Pure arithmetic: no files, no threads
 //! of its own.
+//!
+//! Kriging ([`gp`], on egobox) and a feasibility classifier built on it ([`feasibility`])
+//! serve the calibration's search and posterior. Polynomial chaos ([`pce`]) is built from
+//! shared pieces: orthonormal polynomial families
+//! ([`polynomials`]), candidate bases ([`multi_index`]), least squares with its closed-form
+//! leave-one-out error ([`regression`]) and least-angle regression ([`lars`]).
 #![warn(missing_docs)]
 
 pub mod feasibility;
 pub mod gp;
+pub mod lars;
+pub mod multi_index;
+pub mod pce;
+pub mod polynomials;
+pub mod regression;
 pub mod validation;
 
 pub use feasibility::Feasibility;
 pub use gp::{Hyper, Kriging, KrigingConfig};
+pub use pce::{ChaosExpansion, ChaosIndices, ChaosSettings};
+pub use polynomials::Family;
 pub use validation::PredictionError;
 
 /// Why a surrogate could not be fitted or asked.

@@ -168,6 +168,7 @@ pub const STUDY_NAMES: &[Name] = &[
         check: Some(is_study_manifest),
     },
     file("view.html", Role::Result),
+    file("pce.parquet", Role::Result),
     Name {
         pattern: "report",
         shape: Shape::Recorded(REPORT_LEGACY),
