@@ -163,6 +163,10 @@ pub enum Stop {
 struct Log {
     evaluations: Vec<Evaluation>,
     by_params: HashMap<Vec<u64>, usize>,
+    /// Evaluations of an interrupted attempt (the journal), by their parameters: each joins
+    /// `evaluations` only when a solver asks for it, so the solver sees the evaluations in the
+    /// order it made them, not the ones it made after the point it has retraced to.
+    replayed: HashMap<Vec<u64>, Evaluation>,
     met: Option<usize>,
     journal: Option<std::fs::File>,
     /// Evaluations allowed in all.
@@ -174,10 +178,10 @@ struct Log {
 /// What replaying a journal found.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Replay {
-    /// Evaluations replayed.
+    /// Evaluations the journal holds, ready to be answered from it.
     pub replayed: usize,
-    /// Lines that could not be replayed (1-based), each dropped: cut short by a kill,
-    /// damaged, or after such a line.
+    /// Lines that could not be read (1-based), each dropped (cut short by a kill, or
+    /// edited): what they held is computed again when the solver asks for it.
     pub dropped_lines: Vec<usize>,
 }
 
@@ -276,8 +280,8 @@ impl<'a> Objective<'a> {
     }
 
     /// An objective with an empty log; `journal` (if given) receives every new evaluation as
-    /// a JSON line, and earlier lines in it are replayed as a cache (for --resume): the
-    /// lines up to the first that cannot be read (see [`Objective::replay`]).
+    /// a JSON line, and the lines already in it answer the solver's requests for the same
+    /// parameters (for --resume; [`Objective::replay`] says what they held).
     pub fn of(
         scoring: Box<dyn Scoring + 'a>,
         journal: Option<PathBuf>,
@@ -291,26 +295,24 @@ impl<'a> Objective<'a> {
         let mut replay = Replay::default();
         if let Some(path) = journal {
             if let Ok(text) = std::fs::read_to_string(&path) {
+                let mut good = Vec::new();
                 for (i, line) in text.lines().enumerate() {
-                    let parsed = serde_json::from_str::<Evaluation>(line).ok();
-                    match parsed {
-                        Some(e) if e.evaluation == log.evaluations.len() => {
-                            log.by_params.insert(key(&e.params), log.evaluations.len());
-                            if e.within_tolerance && log.met.is_none() {
-                                log.met = Some(e.evaluation);
+                    match serde_json::from_str::<Evaluation>(line) {
+                        Ok(e) if e.params.iter().all(|p| p.is_finite()) => {
+                            if log.replayed.insert(key(&e.params), e.clone()).is_none() {
+                                good.push(e);
                             }
-                            log.evaluations.push(e);
                         }
-                        // A damaged line, or one after a gap: dropped (they are computed
-                        // again, the same way, when the solver asks for them).
+                        // A damaged line: dropped (computed again, the same way, when the
+                        // solver asks for it).
                         _ => replay.dropped_lines.push(i + 1),
                     }
                 }
-                replay.replayed = log.evaluations.len();
+                replay.replayed = good.len();
                 // Rewrite the journal with only the good lines (atomically: a kill now
                 // leaves the old journal or the new one), so appends stay parseable.
                 let mut clean = String::new();
-                for e in &log.evaluations {
+                for e in &good {
                     clean += &serde_json::to_string(e).map_err(|e| {
                         Error::Internal(format!("cannot encode an evaluation: {e}"))
                     })?;
@@ -326,7 +328,6 @@ impl<'a> Objective<'a> {
                     .on(&path, "open")?,
             );
         }
-        progress.set_position(log.evaluations.len() as u64);
         Ok(Objective {
             scoring,
             log: Mutex::new(log),
@@ -388,7 +389,7 @@ impl<'a> Objective<'a> {
         self.len() == 0
     }
 
-    /// The cached evaluation at `x`, if any.
+    /// The evaluation at `x` made so far, if any.
     fn cached(&self, x: &[f64]) -> Option<Evaluation> {
         let log = self.log.lock().expect("log lock");
         log.by_params
@@ -396,14 +397,27 @@ impl<'a> Objective<'a> {
             .map(|&i| log.evaluations[i].clone())
     }
 
+    /// The evaluation at `x` of an interrupted attempt, if its journal holds one; it joins
+    /// the log now, numbered in the order it is asked for (the uninterrupted order).
+    fn from_journal(&self, x: &[f64]) -> Option<Evaluation> {
+        let mut log = self.log.lock().expect("log lock");
+        let e = log.replayed.remove(&key(x))?;
+        drop(log);
+        Some(self.record_as(e, false))
+    }
+
     /// Records a new evaluation (assigning its number); returns the stored copy.
-    fn record(&self, mut e: Evaluation) -> Evaluation {
+    fn record(&self, e: Evaluation) -> Evaluation {
+        self.record_as(e, true)
+    }
+
+    fn record_as(&self, mut e: Evaluation, journal: bool) -> Evaluation {
         let mut log = self.log.lock().expect("log lock");
         if let Some(&i) = log.by_params.get(&key(&e.params)) {
             return log.evaluations[i].clone();
         }
         e.evaluation = log.evaluations.len();
-        if let Some(journal) = log.journal.as_mut() {
+        if let (true, Some(journal)) = (journal, log.journal.as_mut()) {
             // Best effort: a journal write error loses only resumability, reported at the end.
             if let Ok(line) = serde_json::to_string(&e) {
                 let _ = writeln!(journal, "{line}").and_then(|_| journal.flush());
@@ -446,12 +460,16 @@ impl<'a> Objective<'a> {
         Ok(())
     }
 
-    /// The evaluation at `x`: from the cache, or computed, logged and counted.
+    /// The evaluation at `x`: from the cache, or computed, logged and counted (an
+    /// interrupted attempt's journal answers first, counted as it was then).
     pub fn evaluation_at(&self, x: &[f64]) -> Result<Evaluation, Stop> {
         if let Some(e) = self.cached(x) {
             return Ok(e);
         }
         self.check_stop(1)?;
+        if let Some(e) = self.from_journal(x) {
+            return Ok(e);
+        }
         Ok(self.record(self.scoring.score(x)))
     }
 
@@ -478,9 +496,25 @@ impl<'a> Objective<'a> {
                 short = Some(stop);
             }
         }
-        let computed: Vec<Evaluation> = missing.par_iter().map(|x| self.scoring.score(x)).collect();
-        for e in computed {
-            self.record(e);
+        // In the order asked: the journal's answers and the new evaluations interleave as
+        // an uninterrupted attempt numbered them.
+        let journalled: Vec<Option<Evaluation>> = {
+            let mut log = self.log.lock().expect("log lock");
+            missing
+                .iter()
+                .map(|x| log.replayed.remove(&key(x)))
+                .collect()
+        };
+        let computed: Vec<(Evaluation, bool)> = missing
+            .par_iter()
+            .zip(journalled)
+            .map(|(x, j)| match j {
+                Some(e) => (e, false),
+                None => (self.scoring.score(x), true),
+            })
+            .collect();
+        for (e, new) in computed {
+            self.record_as(e, new);
         }
         if let Some(stop) = short {
             return Err(stop);

@@ -4,12 +4,13 @@
 //! posterior samples with them; both read the cost the objective defines (the same
 //! [`ResidualRule`]s) from their predictions.
 //!
-//! Inputs are the parameters' unit-hypercube coordinates ([`Space::to_unit`]). Outputs are
-//! warped ([`Warp`]): u = asinh((a - centre) / scale), centred on the target with a scale of
-//! [`WARP_TOLERANCES`] tolerances, so a value within a few tolerances of its goal is modelled
-//! as it is while the far values of a canopy that glides (a correlation's standard error of
-//! 13,000 ft for a target of 161 +- 60) are compressed instead of setting the model's
-//! variance and length scales for the whole box. A failed
+//! Inputs are the parameters' unit-hypercube coordinates ([`Space::to_unit`]). An output may
+//! be warped ([`Warp`]): u = asinh((a - centre) / scale), centred on the target with a scale
+//! of [`WARP_TOLERANCES`] tolerances, so that a value within a few tolerances of its goal is
+//! modelled as it is while the far values of a canopy that glides (a correlation's standard
+//! error of 13,000 ft for a target of 161 +- 60) are compressed instead of setting the
+//! model's variance and length scales for the whole box. Whether it is, the likelihood of
+//! the values decides ([`fit_warped`]). A failed
 //! evaluation (a run diverged, the coning period undefined because the canopy did not cone)
 //! is left out of the target models and counted by the feasibility model alone, so it steers
 //! away without distorting the fits.
@@ -23,17 +24,23 @@ use surrogate::{Feasibility, Hyper, Kriging, KrigingConfig, PredictionError, Sur
 /// The warp's scale in tolerances: within it a value is modelled nearly linearly.
 pub const WARP_TOLERANCES: f64 = 4.0;
 
-/// An output warp, u = asinh((a - centre) / scale), and its inverse.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Warp {
-    /// Where the warp is linear.
-    pub centre: f64,
-    /// Its scale.
-    pub scale: f64,
+/// An output warp, u = asinh((a - centre) / scale), or none.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "warp", rename_all = "lowercase")]
+pub enum Warp {
+    /// The values as they are.
+    Identity,
+    /// u = asinh((a - centre) / scale).
+    Asinh {
+        /// Where the warp is linear.
+        centre: f64,
+        /// Its scale.
+        scale: f64,
+    },
 }
 
 impl Warp {
-    /// The warp of a target column: centred on its value, bound, or range's middle.
+    /// The asinh warp of a target column: centred on its value, bound, or range's middle.
     pub fn of_rule(rule: &ResidualRule) -> Warp {
         let centre = match rule.goal {
             Goal::Value(v) => v,
@@ -51,17 +58,17 @@ impl Warp {
             } => b,
             Goal::Bounds { .. } => 0.0,
         };
-        Warp {
+        Warp::Asinh {
             centre,
             scale: WARP_TOLERANCES * rule.tolerance,
         }
     }
 
-    /// The warp of a candidate observation: centred on the median of its values.
+    /// The asinh warp of a candidate observation: centred on the median of its values.
     pub fn of_values(values: &[f64], tolerance: f64) -> Warp {
         let mut sorted = values.to_vec();
         sorted.sort_by(f64::total_cmp);
-        Warp {
+        Warp::Asinh {
             centre: sorted.get(sorted.len() / 2).copied().unwrap_or(0.0),
             scale: WARP_TOLERANCES * tolerance,
         }
@@ -69,18 +76,65 @@ impl Warp {
 
     /// The warped value.
     pub fn to_u(&self, a: f64) -> f64 {
-        ((a - self.centre) / self.scale).asinh()
+        match *self {
+            Warp::Identity => a,
+            Warp::Asinh { centre, scale } => ((a - centre) / scale).asinh(),
+        }
     }
 
     /// The value of a warped one.
     pub fn to_value(&self, u: f64) -> f64 {
-        self.centre + self.scale * u.sinh()
+        match *self {
+            Warp::Identity => u,
+            Warp::Asinh { centre, scale } => centre + scale * u.sinh(),
+        }
+    }
+
+    /// The log-Jacobian ln |du/da| at `a` (for comparing likelihoods of warped and plain
+    /// models of the same values).
+    pub fn log_jacobian(&self, a: f64) -> f64 {
+        match *self {
+            Warp::Identity => 0.0,
+            Warp::Asinh { centre, scale } => {
+                -(scale.ln() + 0.5 * (1.0 + ((a - centre) / scale).powi(2)).ln())
+            }
+        }
     }
 
     /// The variance in the value's unit of a warped prediction (mean, variance), by the
     /// derivative at the mean.
     pub fn value_variance(&self, mean: f64, variance: f64) -> f64 {
-        (self.scale * mean.cosh()).powi(2) * variance
+        match *self {
+            Warp::Identity => variance,
+            Warp::Asinh { scale, .. } => (scale * mean.cosh()).powi(2) * variance,
+        }
+    }
+}
+
+/// Fits `y` (values at `x`) plain and warped by `warp`, and keeps the model whose likelihood
+/// of the values themselves is higher (the warped one's with its log-Jacobian): a smooth
+/// response (a point mass's fall rate over the box) is modelled as it is, a heavy-tailed one
+/// (a correlation's standard error from 100 to 13,000 ft) warped.
+fn fit_warped(
+    fit_one: &dyn Fn(&[f64], Option<&Hyper>) -> Result<Kriging, SurrogateError>,
+    y: &[f64],
+    warp: Warp,
+    start: Option<&(Hyper, Warp)>,
+    keep: bool,
+) -> Result<(Kriging, Warp), SurrogateError> {
+    if let (true, Some((hyper, chosen))) = (keep, start) {
+        let u: Vec<f64> = y.iter().map(|v| chosen.to_u(*v)).collect();
+        return Ok((fit_one(&u, Some(hyper))?, *chosen));
+    }
+    let hyper_of = |w: Warp| start.filter(|(_, c)| *c == w).map(|(h, _)| h);
+    let plain = fit_one(y, hyper_of(Warp::Identity))?;
+    let u: Vec<f64> = y.iter().map(|v| warp.to_u(*v)).collect();
+    let warped = fit_one(&u, hyper_of(warp))?;
+    let jacobian: f64 = y.iter().map(|v| warp.log_jacobian(*v)).sum();
+    match (plain.log_likelihood(), warped.log_likelihood()) {
+        (Some(a), Some(b)) if b + jacobian > a => Ok((warped, warp)),
+        (None, Some(_)) => Ok((warped, warp)),
+        _ => Ok((plain, Warp::Identity)),
     }
 }
 
@@ -102,14 +156,14 @@ impl Default for ModelOptions {
     }
 }
 
-/// Hyper-parameters (length scales and noise ratio) to start (or keep) from, one per model,
-/// in the order of [`TargetModels::length_scales`].
+/// Hyper-parameters (length scales and noise ratio, and each output's warp) to start (or
+/// keep) from, one per model, in the order of [`TargetModels::length_scales`].
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct LengthScales {
     /// Per target column.
-    pub targets: Vec<Option<Hyper>>,
+    pub targets: Vec<Option<(Hyper, Warp)>>,
     /// Per candidate observation.
-    pub observations: Vec<Option<Hyper>>,
+    pub observations: Vec<Option<(Hyper, Warp)>>,
     /// The feasibility model's.
     pub feasibility: Option<Hyper>,
 }
@@ -229,7 +283,7 @@ impl TargetModels {
         start: &LengthScales,
         tuning: Tuning,
     ) -> Result<TargetModels, SurrogateError> {
-        let warps: Vec<Warp> = rules.iter().map(Warp::of_rule).collect();
+        let keep_hypers = tuning == Tuning::Keep;
         let ok: Vec<&Evaluation> = evals.iter().filter(|e| e.is_ok()).collect();
         let keep = select(&ok, space, options.max_points);
         let points: Vec<Vec<f64>> = keep.iter().map(|&i| space.to_unit(&ok[i].params)).collect();
@@ -253,13 +307,21 @@ impl TargetModels {
                 }
             };
         let columns = rules.len();
-        let targets = (0..columns)
+        let fitted = (0..columns)
             .into_par_iter()
             .map(|j| {
-                let y: Vec<f64> = values.iter().map(|v| warps[j].to_u(v[j])).collect();
-                one(&points, &y, start.targets.get(j).and_then(Option::as_ref))
+                let y: Vec<f64> = values.iter().map(|v| v[j]).collect();
+                let fit_one = |u: &[f64], h: Option<&Hyper>| one(&points, u, h);
+                fit_warped(
+                    &fit_one,
+                    &y,
+                    Warp::of_rule(&rules[j]),
+                    start.targets.get(j).and_then(Option::as_ref),
+                    keep_hypers,
+                )
             })
             .collect::<Result<Vec<_>, _>>()?;
+        let (targets, warps): (Vec<Kriging>, Vec<Warp>) = fitted.into_iter().unzip();
         let candidates = ok.first().map_or(0, |e| e.observed.len());
         let observations = (0..candidates)
             .map(|c| {
@@ -272,10 +334,15 @@ impl TargetModels {
                     return Ok(None);
                 }
                 let tolerance = candidate_tolerances.get(c).copied().unwrap_or(1.0);
-                let warp = Warp::of_values(&y, tolerance);
-                let u: Vec<f64> = y.iter().map(|v| warp.to_u(*v)).collect();
-                one(&x, &u, start.observations.get(c).and_then(Option::as_ref))
-                    .map(|m| Some((m, warp)))
+                let fit_one = |u: &[f64], h: Option<&Hyper>| one(&x, u, h);
+                fit_warped(
+                    &fit_one,
+                    &y,
+                    Warp::of_values(&y, tolerance),
+                    start.observations.get(c).and_then(Option::as_ref),
+                    keep_hypers,
+                )
+                .map(Some)
             })
             .collect::<Result<Vec<_>, _>>()?;
         let all: Vec<&Evaluation> = evals.iter().collect();
@@ -307,11 +374,16 @@ impl TargetModels {
     /// The length scales of every model, to start the next fit from.
     pub fn length_scales(&self) -> LengthScales {
         LengthScales {
-            targets: self.targets.iter().map(Kriging::hyper).collect(),
+            targets: self
+                .targets
+                .iter()
+                .zip(&self.warps)
+                .map(|(m, w)| m.hyper().map(|h| (h, *w)))
+                .collect(),
             observations: self
                 .observations
                 .iter()
-                .map(|m| m.as_ref().and_then(|(m, _)| m.hyper()))
+                .map(|m| m.as_ref().and_then(|(m, w)| m.hyper().map(|h| (h, *w))))
                 .collect(),
             feasibility: self.feasibility.hyper(),
         }

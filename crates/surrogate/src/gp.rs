@@ -75,6 +75,9 @@ pub struct Kriging {
     config: KrigingConfig,
     dim: usize,
     points: usize,
+    /// The standard deviation (ddof 1) of the values it was fitted on: egobox standardises
+    /// by it, so the likelihood of the values themselves needs it.
+    y_sd: f64,
 }
 
 /// What was fitted: a Gaussian process and its noise ratio, or, when every value was the
@@ -209,6 +212,7 @@ impl KrigingConfig {
             config: self.clone(),
             dim,
             points,
+            y_sd: 0.0,
         }
     }
 
@@ -230,11 +234,15 @@ impl KrigingConfig {
             .nugget(noise_ratio.max(f64::EPSILON))
             .fit(&data)
             .map_err(|e| SurrogateError::Fit(e.to_string()))?;
+        let n = y.len() as f64;
+        let mean = y.iter().sum::<f64>() / n;
+        let y_sd = (y.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
         Ok(Kriging {
             fit: Fitted::Process(Box::new(gp), noise_ratio),
             config: self.clone(),
             dim,
             points: x.len(),
+            y_sd,
         })
     }
 }
@@ -257,6 +265,23 @@ impl Kriging {
                 theta: gp.theta().to_vec(),
                 noise_ratio: *noise,
             }),
+            Fitted::Constant(_) => None,
+        }
+    }
+
+    /// The log-likelihood of the values it was fitted on, in their own unit, up to a constant
+    /// that depends on their number alone: ln L = (ln 10 / 2) L10 - n ln sd(y), egobox's
+    /// concentrated likelihood L10 (log base 10, of the standardised values) carried back
+    /// to the values. Two models of the same points compare by it, and a model of a warped
+    /// output u(y) compares with one of y once the warp's log-Jacobian, sum ln |u'(y_i)|, is
+    /// added to its likelihood (the rule Box and Cox gave for choosing a transformation).
+    /// `None` for constant data.
+    pub fn log_likelihood(&self) -> Option<f64> {
+        match &self.fit {
+            Fitted::Process(gp, _) => Some(
+                0.5 * std::f64::consts::LN_10 * gp.likelihood()
+                    - self.points as f64 * self.y_sd.ln(),
+            ),
             Fitted::Constant(_) => None,
         }
     }
@@ -477,6 +502,22 @@ mod tests {
         let smooth: Vec<f64> = x.iter().map(|p| branin_like(p)).collect();
         let exact = KrigingConfig::default().fit(&x, &smooth, None).unwrap();
         assert!(exact.hyper().unwrap().noise_ratio <= 1e-3);
+    }
+
+    #[test]
+    fn the_likelihood_in_the_values_unit_prefers_the_model_that_fits() {
+        // The same smooth data, and the same data rescaled: the likelihood of the values
+        // moves by n ln(scale) only (the standardisation is undone).
+        let x = lattice(30);
+        let y: Vec<f64> = x.iter().map(|p| branin_like(p)).collect();
+        let scaled: Vec<f64> = y.iter().map(|v| 10.0 * v).collect();
+        let a = KrigingConfig::default().fit(&x, &y, None).unwrap();
+        let b = KrigingConfig::default().fit(&x, &scaled, None).unwrap();
+        let shift = a.log_likelihood().unwrap() - b.log_likelihood().unwrap();
+        assert!(
+            (shift - 30.0 * 10f64.ln()).abs() < 1e-6 * shift.abs(),
+            "{shift}"
+        );
     }
 
     #[test]

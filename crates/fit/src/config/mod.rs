@@ -873,7 +873,9 @@ fn check_posterior(
     if walkers % 2 != 0 || walkers < 2 * (d + 1) || walkers > MAX_WALKERS {
         problems.at("posterior.walkers", format!("{walkers}: expected an even number from 2 (d + 1) = {} to {MAX_WALKERS} (the ensemble moves half its walkers against the other half)", 2 * (d + 1)));
     }
-    let draws = spec.draws.unwrap_or(4_000);
+    // 500 kept steps a walker: chains of 50 autocorrelation times of 10 steps, as emcee
+    // advises for the quantiles.
+    let draws = spec.draws.unwrap_or(500 * walkers);
     if !(MIN_DRAWS..=MAX_DRAWS).contains(&draws) {
         problems.at(
             "posterior.draws",

@@ -615,17 +615,19 @@ fn describe(
     )
 }
 
-/// `count` draws to re-run: every (n / count)-th of a seeded permutation of the draws.
+/// `count` distinct draws to re-run: the first of a seeded permutation of the draws (a
+/// walker that stayed put repeats its point; a repeat is skipped).
 fn check_points(draws: &Draws, count: usize, seed: u64) -> Vec<Vec<f64>> {
     let mut order: Vec<usize> = (0..draws.len()).collect();
     DesignRng::for_stream(seed, POSTERIOR_DOMAIN, 200_000).shuffle(&mut order);
-    let step = (draws.len() / count.max(1)).max(1);
+    let mut seen = std::collections::HashSet::new();
     let mut out: Vec<Vec<f64>> = Vec::new();
-    for &i in order.iter().step_by(step) {
+    for i in order {
         if out.len() == count {
             break;
         }
-        if !out.contains(&draws.params[i]) {
+        let key: Vec<u64> = draws.params[i].iter().map(|v| v.to_bits()).collect();
+        if seen.insert(key) {
             out.push(draws.params[i].clone());
         }
     }
