@@ -270,10 +270,10 @@ fn the_registry_knows_every_file_the_tools_write() {
             &["grid.toml", "--out", dir.to_str().unwrap(), "--force", "-q"],
         ));
     }
-    // Calibrations: finished, and killed with its journal and checkpoint.
+    // Calibrations: finished, and killed with its journal.
     ok(&fit_tool(cwd, &["cal.toml", "--out", "cal", "-q"]));
     let killed = cwd.join("cal-killed");
-    let journal = killed.join(".fit/checkpoint.bin");
+    let journal = killed.join(".fit/evaluations.jsonl");
     assert!(start_and_kill_when(
         env!("CARGO_BIN_EXE_fit"),
         cwd,
@@ -285,7 +285,7 @@ fn the_registry_knows_every_file_the_tools_write() {
             "--threads",
             "1"
         ],
-        || journal.is_file()
+        || std::fs::read_to_string(&journal).is_ok_and(|t| t.lines().count() >= 3)
     ));
     for dir in [cwd.join("cal"), killed] {
         let foreign = foreign_entries(&dir, CALIBRATION_NAMES);

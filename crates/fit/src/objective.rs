@@ -531,24 +531,30 @@ impl<'a> Objective<'a> {
     }
 
     /// The best of the first `limit` evaluations: the first that met every target, else the
-    /// lowest cost (`None` if there were none).
+    /// one that meets the most targets, at the lowest cost among those (`None` if there were
+    /// none).
     pub fn best_of_first(&self, limit: usize) -> Option<Evaluation> {
+        let rules = self.scoring.rules();
         let log = self.log.lock().expect("log lock");
         if let Some(i) = log.met.filter(|i| *i < limit) {
             return Some(log.evaluations[i].clone());
         }
+        // The user's targets are the measure: an evaluation meeting 7 of 8 beats one meeting
+        // 6 with a lower cost (the cost is how the solvers search, not what they are for).
         log.evaluations
             .iter()
             .take(limit)
             .min_by(|a, b| {
-                a.cost
-                    .total_cmp(&b.cost)
+                crate::search::targets_met(b, &rules)
+                    .cmp(&crate::search::targets_met(a, &rules))
+                    .then(a.cost.total_cmp(&b.cost))
                     .then(a.evaluation.cmp(&b.evaluation))
             })
             .cloned()
     }
 
-    /// The best evaluation: the first that met every target, else the lowest cost.
+    /// The best evaluation: the first that met every target, else the one that meets the
+    /// most targets (the lowest cost among those).
     pub fn best(&self) -> Option<Evaluation> {
         self.best_of_first(usize::MAX)
     }

@@ -62,11 +62,11 @@ pub struct SearchSettings {
 
 impl SearchSettings {
     /// The defaults for `d` parameters, a budget and `scenarios` per evaluation: a start of
-    /// 3 d points (at most half the budget), and batches that keep two cores busy when an
+    /// 2 d + 1 points (at most half the budget), and batches that keep two cores busy when an
     /// evaluation has fewer than two scenarios to run in parallel.
     pub fn defaults(d: usize, budget: usize, scenarios: usize, seed: u64) -> SearchSettings {
         SearchSettings {
-            initial_design: (3 * d).clamp(2, (budget / 2).max(2)),
+            initial_design: (2 * d + 1).clamp(2, (budget / 2).max(2)),
             batch: if scenarios >= 2 { 1 } else { 2 },
             seed,
             models: ModelOptions::default(),
@@ -254,12 +254,25 @@ fn normal_draws(columns: usize, rng: &mut DesignRng) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// The acquisition at each unit point: P(feasible) x the expected improvement of a new
-/// evaluation's cost over `best_cost`.
+/// What an evaluation is chosen for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Aim {
+    /// The expected improvement of its cost over the best observed.
+    Improvement,
+    /// The probability that it meets every target some evaluation has met.
+    Meeting,
+}
+
+/// The acquisition at each unit point, times P(feasible): the expected improvement of a new
+/// evaluation's cost over `best_cost` ([`Aim::Improvement`]), or the probability that it
+/// meets every target in `reached` ([`Aim::Meeting`]); both with the scatter a fitted noise
+/// ratio says a new evaluation carries.
 fn acquisition(
     models: &TargetModels,
     units: &[Vec<f64>],
+    aim: Aim,
     best_cost: f64,
+    reached: &[bool],
     draws: &[Vec<f64>],
 ) -> Result<Vec<f64>> {
     let internal =
@@ -267,26 +280,77 @@ fn acquisition(
     let predicted = models.predict_warped_observation(units).map_err(internal)?;
     let feasible = models.feasibility(units).map_err(internal)?;
     let mut values = vec![0.0; models.rules.len()];
+    let windows: Vec<(f64, f64)> = models
+        .rules
+        .iter()
+        .zip(&models.warps)
+        .map(|(rule, warp)| {
+            let (lo, hi) = met_interval(rule);
+            (warp.to_u(lo), warp.to_u(hi))
+        })
+        .collect();
     Ok(predicted
         .iter()
         .zip(&feasible)
-        .map(|(columns, p)| {
-            let improvement: f64 = draws
-                .iter()
-                .map(|z| {
-                    for (j, ((m, v), z)) in columns.iter().zip(z).enumerate() {
-                        values[j] = models.warps[j].to_value(m + v.max(0.0).sqrt() * z);
-                    }
-                    (best_cost - models.cost_of(&values)).max(0.0)
-                })
-                .sum::<f64>()
-                / draws.len() as f64;
-            p * improvement
+        .map(|(columns, p)| match aim {
+            Aim::Improvement => {
+                let improvement: f64 = draws
+                    .iter()
+                    .map(|z| {
+                        for (j, ((m, v), z)) in columns.iter().zip(z).enumerate() {
+                            values[j] = models.warps[j].to_value(m + v.max(0.0).sqrt() * z);
+                        }
+                        (best_cost - models.cost_of(&values)).max(0.0)
+                    })
+                    .sum::<f64>()
+                    / draws.len() as f64;
+                p * improvement
+            }
+            Aim::Meeting => {
+                let meeting: f64 = columns
+                    .iter()
+                    .zip(&windows)
+                    .zip(reached)
+                    .filter(|(_, r)| **r)
+                    .map(|(((m, v), (lo, hi)), _)| {
+                        let s = v.max(1e-300).sqrt();
+                        design::normal_cdf((hi - m) / s) - design::normal_cdf((lo - m) / s)
+                    })
+                    .product();
+                p * meeting
+            }
         })
         .collect())
 }
 
-/// The next batch of points to evaluate.
+/// The values that meet a rule's goal, as an interval (open ends infinite).
+fn met_interval(rule: &crate::config::ResidualRule) -> (f64, f64) {
+    match rule.goal {
+        crate::config::Goal::Value(v) => (v - rule.tolerance, v + rule.tolerance),
+        crate::config::Goal::Bounds { at_least, at_most } => (
+            at_least.unwrap_or(f64::NEG_INFINITY),
+            at_most.unwrap_or(f64::INFINITY),
+        ),
+    }
+}
+
+/// How many of its targets an evaluation meets (-1 when it failed).
+pub fn targets_met(e: &Evaluation, rules: &[crate::config::ResidualRule]) -> i64 {
+    if !e.is_ok() {
+        return -1;
+    }
+    e.achieved
+        .iter()
+        .zip(rules)
+        .filter(|(a, r)| a.is_some_and(|a| r.met(a)))
+        .count() as i64
+}
+
+/// The next batch of points to evaluate. Picks alternate between the two aims: the cost's
+/// improvement keeps the search global; meeting the targets already reached (each reached
+/// by some evaluation, perhaps not together) aims at the calibration's success criterion,
+/// and, where a target scatters, at the middle of its tolerance rather than the edge the
+/// cost's slope toward an unreachable target leans on.
 fn choose(
     models: &TargetModels,
     evals: &[Evaluation],
@@ -297,37 +361,49 @@ fn choose(
     let d = space.dim();
     let mut rng = DesignRng::for_stream(settings.seed, SEARCH_DOMAIN, 1_000_000 + iteration);
     let draws = normal_draws(models.rules.len(), &mut rng);
+    let rules = &models.rules;
     let mut ok: Vec<&Evaluation> = evals.iter().filter(|e| e.is_ok()).collect();
     ok.sort_by(|a, b| {
         a.cost
             .total_cmp(&b.cost)
             .then(a.evaluation.cmp(&b.evaluation))
     });
-    // The improvement is over the best cost the models predict at an evaluated point, not
-    // the best observed: with scatter in the targets (a noise ratio fitted), a lucky
-    // evaluation would otherwise leave nothing to improve on (the plug-in expected
-    // improvement for noisy functions, Picheny et al. 2013, Struct. Multidisc. Optim. 48).
-    let evaluated: Vec<Vec<f64>> = ok.iter().map(|e| space.to_unit(&e.params)).collect();
-    let predicted_best = models
-        .predict_values(&evaluated)
-        .map_err(|e| Error::Internal(format!("surrogate prediction: {e}")))?
-        .iter()
-        .map(|v| models.cost_of(v))
-        .fold(f64::INFINITY, f64::min);
-    let best_cost = if ok.is_empty() {
-        f64::INFINITY
-    } else {
-        predicted_best
-    };
+    // The improvement is that of a new evaluation's cost over the best observed, with the
+    // scatter a fitted noise ratio says an evaluation carries: the calibration's answer is a
+    // real evaluation, and where a target scatters (a pooled correlation of 25 chaotic
+    // descents) a new one near a good point can read better by that scatter alone.
+    let best_cost = ok.first().map_or(f64::INFINITY, |e| e.cost);
+    let reached: Vec<bool> = (0..rules.len())
+        .map(|j| {
+            ok.iter()
+                .any(|e| e.achieved[j].is_some_and(|a| rules[j].met(a)))
+        })
+        .collect();
+    let mut most_met: Vec<&Evaluation> = ok.clone();
+    most_met.sort_by(|a, b| {
+        targets_met(b, rules)
+            .cmp(&targets_met(a, rules))
+            .then(a.cost.total_cmp(&b.cost))
+            .then(a.evaluation.cmp(&b.evaluation))
+    });
     let mut taken: Vec<Vec<f64>> = evals.iter().map(|e| space.to_unit(&e.params)).collect();
     let mut believed = models.clone();
     let mut believed_evals: Vec<Evaluation> = evals.to_vec();
     let mut out = Vec::new();
     for pick in 0..settings.batch {
+        let aim = if (iteration + pick as u64) % 2 == 1 && reached.iter().any(|r| *r) {
+            Aim::Meeting
+        } else {
+            Aim::Improvement
+        };
         let mut candidates: Vec<Vec<f64>> = (0..GLOBAL_CANDIDATES)
             .map(|_| (0..d).map(|_| rng.unit_f64()).collect())
             .collect();
-        for centre in ok.iter().take(LOCAL_CENTRES) {
+        let centres = match aim {
+            Aim::Improvement => &ok,
+            Aim::Meeting => &most_met,
+        };
+        for centre in centres.iter().take(LOCAL_CENTRES) {
             let c = space.to_unit(&centre.params);
             for scale in LOCAL_SCALES {
                 for _ in 0..LOCAL_CANDIDATES {
@@ -340,13 +416,16 @@ fn choose(
         if candidates.is_empty() {
             break;
         }
-        let scores = if best_cost.is_finite() {
-            acquisition(&believed, &candidates, best_cost, &draws)?
-        } else {
-            believed
-                .feasibility(&candidates)
-                .map_err(|e| Error::Internal(format!("surrogate prediction: {e}")))?
+        let score = |units: &[Vec<f64>]| -> Result<Vec<f64>> {
+            if best_cost.is_finite() {
+                acquisition(&believed, units, aim, best_cost, &reached, &draws)
+            } else {
+                believed
+                    .feasibility(units)
+                    .map_err(|e| Error::Internal(format!("surrogate prediction: {e}")))
+            }
         };
+        let scores = score(&candidates)?;
         let mut best = argmax(&scores);
         let mut best_u = candidates[best].clone();
         let mut best_score = scores[best];
@@ -356,10 +435,10 @@ fn choose(
                 .map(|_| perturbed(&best_u, scale, &mut rng))
                 .filter(|u| nearest(u, &taken) > min_sep2)
                 .collect();
-            if local.is_empty() || !best_cost.is_finite() {
+            if local.is_empty() {
                 continue;
             }
-            let s = acquisition(&believed, &local, best_cost, &draws)?;
+            let s = score(&local)?;
             best = argmax(&s);
             if s[best] > best_score {
                 best_score = s[best];
